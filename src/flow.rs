@@ -32,11 +32,6 @@ pub trait IncidentFlow: Send + Sync {
     fn is_active(&self, _time: f64) -> bool {
         true
     }
-
-    /// Named scalar state at `time` for recording (bubble radius, …), names carrying units.
-    fn state(&self, _time: f64) -> Vec<(String, f64)> {
-        Vec::new()
-    }
 }
 
 /// Still water.

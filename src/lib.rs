@@ -9,6 +9,7 @@
 //! - [`damping`]: hull damping mechanisms (proportional, Rayleigh, modal, hysteretic, Coulomb);
 //! - [`force`]: the force-model seam and its one sign convention;
 //! - [`system`]: hull DOF plus device DOF, all models coupled;
+//! - [`diagnostics`]: what models and the bubble publish beside their forces (for recording);
 //! - [`solver`]: Newmark with Newton–Raphson, the analysis loop and the observer seam;
 //! - [`energy`]: the energy ledger;
 //! - [`linalg`]: banded and dense tangents;
@@ -28,6 +29,7 @@
 pub mod bubble;
 pub mod config;
 pub mod damping;
+pub mod diagnostics;
 pub mod dof;
 pub mod energy;
 pub mod error;

@@ -124,8 +124,8 @@ impl Scenario {
             )?);
             wet_mass_matrix = Some(wet_mass);
             builder.push(Box::new(model));
-            if bubble_flow.is_some() {
-                builder.push(Box::new(crate::bubble::BubbleProbe::new(flow)));
+            if let Some(b) = &bubble_flow {
+                builder.set_bubble(b.clone());
             }
         }
         if let Some(internal) = &config.internal {

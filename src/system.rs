@@ -1,9 +1,11 @@
 //! The coupled system: hull DOF plus the DOF of every device, and the force models acting on
 //! them, evaluated together (thesis eq. 3-13: M hull DOF + N device DOF solved as one set).
 
+use crate::diagnostics::BubbleSource;
 use crate::dof::SparsityPattern;
 use crate::force::{ComponentSpec, DofBinding, ForceModel, Kinematics, ModelError, TangentFactors};
 use crate::linalg::TangentSink;
+use std::sync::Arc;
 
 /// Static description of one model in a built system.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -14,7 +16,8 @@ pub struct ModelInfo {
     pub components: Vec<ComponentSpec>,
     /// The global indices of its own DOF.
     pub own_dofs: std::ops::Range<usize>,
-    /// Its extra scalar channels (names carry units).
+    /// The names of its diagnostic scalars (names carry units, see
+    /// [`crate::diagnostics::unit_of_name`]).
     pub scalar_names: Vec<String>,
 }
 
@@ -22,6 +25,7 @@ pub struct ModelInfo {
 pub struct SystemBuilder {
     dof_names: Vec<String>,
     models: Vec<Box<dyn ForceModel>>,
+    bubble: Option<Arc<dyn BubbleSource>>,
 }
 
 impl SystemBuilder {
@@ -30,7 +34,20 @@ impl SystemBuilder {
         Self {
             dof_names,
             models: Vec::new(),
+            bubble: None,
         }
+    }
+
+    /// Sets the explosion bubble whose state is recorded with the run (it applies no force
+    /// itself: its flow acts through the hydrodynamic model).
+    pub fn with_bubble(mut self, bubble: Arc<dyn BubbleSource>) -> Self {
+        self.bubble = Some(bubble);
+        self
+    }
+
+    /// Sets the bubble in place.
+    pub fn set_bubble(&mut self, bubble: Arc<dyn BubbleSource>) {
+        self.bubble = Some(bubble);
     }
 
     /// Adds a model; its own DOF are numbered after every DOF added so far.
@@ -73,7 +90,10 @@ impl SystemBuilder {
                 name: model.name().to_string(),
                 components: model.components(),
                 own_dofs: first_own_dof..first_own_dof + own,
-                scalar_names: model.scalar_names(),
+                scalar_names: model
+                    .diagnostics()
+                    .map(|d| d.scalar_names())
+                    .unwrap_or_default(),
             });
         }
         let mut pattern = SparsityPattern::new(total);
@@ -90,6 +110,7 @@ impl SystemBuilder {
             info,
             pattern,
             components,
+            bubble: self.bubble,
         })
     }
 }
@@ -102,9 +123,24 @@ pub struct System {
     pattern: SparsityPattern,
     /// `components[model][component][dof]`: resisting force of the last evaluation, N or N·m.
     components: Vec<Vec<Vec<f64>>>,
+    bubble: Option<Arc<dyn BubbleSource>>,
 }
 
 impl System {
+    /// The explosion bubble recorded with the run, if any.
+    pub fn bubble(&self) -> Option<&dyn BubbleSource> {
+        self.bubble.as_deref()
+    }
+
+    /// The diagnostic scalars of model `model` at its last committed state, into `out`
+    /// (cleared first).
+    pub fn model_scalars(&self, model: usize, out: &mut Vec<f64>) {
+        out.clear();
+        if let Some(d) = self.models[model].diagnostics() {
+            d.scalar_values(out);
+        }
+    }
+
     /// Number of global DOF.
     pub fn dimension(&self) -> usize {
         self.dof_names.len()
@@ -226,7 +262,9 @@ impl System {
             .iter()
             .map(|m| {
                 let mut out = Vec::new();
-                m.scalar_values(&mut out);
+                if let Some(d) = m.diagnostics() {
+                    d.scalar_values(&mut out);
+                }
                 out
             })
             .collect()

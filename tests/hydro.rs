@@ -5,6 +5,7 @@
 use std::f64::consts::PI;
 use std::sync::Arc;
 
+use whipsim::diagnostics::Diagnostics;
 use whipsim::dof::{hull_dof, NodeDof, SparsityPattern};
 use whipsim::flow::{FlowSample, IncidentFlow, StillWater, UniformOscillatingFlow};
 use whipsim::force::point::{GroundSpring, PointMass};

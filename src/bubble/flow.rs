@@ -262,21 +262,21 @@ impl IncidentFlow for BubbleFlow {
     fn is_active(&self, time: f64) -> bool {
         self.history.is_active(time)
     }
+}
 
-    fn state(&self, time: f64) -> Vec<(String, f64)> {
-        let s = self.history.state(time);
-        let get = |f: fn(&BubbleState) -> f64| s.as_ref().map_or(0.0, f);
-        vec![
-            ("bubble_active".into(), if s.is_some() { 1.0 } else { 0.0 }),
-            ("bubble_radius_m".into(), get(|s| s.radius_m)),
-            ("bubble_radius_rate_m_s".into(), get(|s| s.radius_rate_m_s)),
-            ("bubble_depth_m".into(), get(|s| -s.centre_m[2])),
-            (
-                "bubble_migration_velocity_m_s".into(),
-                get(|s| s.migration_velocity_m_s),
-            ),
-            ("bubble_gas_pressure_pa".into(), get(|s| s.gas_pressure_pa)),
-            ("bubble_pulse".into(), get(|s| s.pulse as f64)),
-        ]
+impl crate::diagnostics::BubbleSource for BubbleFlow {
+    fn bubble_sample(&self, time: f64) -> crate::diagnostics::BubbleSample {
+        match self.history.state(time) {
+            Some(s) => crate::diagnostics::BubbleSample {
+                active: true,
+                centre_m: s.centre_m,
+                radius_m: s.radius_m,
+                radius_rate_m_s: s.radius_rate_m_s,
+                migration_velocity_m_s: s.migration_velocity_m_s,
+                gas_pressure_pa: s.gas_pressure_pa,
+                pulse: s.pulse as u32,
+            },
+            None => crate::diagnostics::BubbleSample::default(),
+        }
     }
 }

@@ -150,14 +150,10 @@ pub trait ForceModel: Send {
     /// Accepts `state` as the converged state of the step: commit history variables.
     fn commit(&mut self, _state: &Kinematics) {}
 
-    /// Names of extra scalar channels this model reports for recording (bubble radius, …),
-    /// each with its unit in the name (`"radius_m"`).
-    fn scalar_names(&self) -> Vec<String> {
-        Vec::new()
+    /// The model's diagnostics (named scalars recorded beside its forces), if it has any.
+    fn diagnostics(&self) -> Option<&dyn crate::diagnostics::Diagnostics> {
+        None
     }
-
-    /// Values of the channels named by [`ForceModel::scalar_names`] at the last committed state.
-    fn scalar_values(&self, _out: &mut Vec<f64>) {}
 
     /// Notes the model wants the user to see (a truncation used, a regime warning).
     fn notes(&self) -> Vec<String> {

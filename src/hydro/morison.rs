@@ -659,6 +659,16 @@ impl ForceModel for HydroModel {
         }
     }
 
+    fn diagnostics(&self) -> Option<&dyn crate::diagnostics::Diagnostics> {
+        Some(self)
+    }
+
+    fn notes(&self) -> Vec<String> {
+        self.notes.clone()
+    }
+}
+
+impl crate::diagnostics::Diagnostics for HydroModel {
     fn scalar_names(&self) -> Vec<String> {
         let mut names = vec![
             "relative_speed_max_m_s".to_string(),
@@ -692,9 +702,5 @@ impl ForceModel for HydroModel {
                 .count();
             out.push(attached as f64 / strips.len().max(1) as f64);
         }
-    }
-
-    fn notes(&self) -> Vec<String> {
-        self.notes.clone()
     }
 }

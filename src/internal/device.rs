@@ -354,6 +354,16 @@ impl ForceModel for InternalDevice {
         }
     }
 
+    fn diagnostics(&self) -> Option<&dyn crate::diagnostics::Diagnostics> {
+        Some(self)
+    }
+
+    fn notes(&self) -> Vec<String> {
+        self.notes.clone()
+    }
+}
+
+impl crate::diagnostics::Diagnostics for InternalDevice {
     /// Per oscillator: `<label>/relative_displacement_m` (spring stretch `z − x_p`),
     /// `<label>/spring_force_n`, `<label>/damper_force_n` (forces on the mass' support side,
     /// positive when they pull the support along the direction).
@@ -372,9 +382,5 @@ impl ForceModel for InternalDevice {
 
     fn scalar_values(&self, out: &mut Vec<f64>) {
         out.extend_from_slice(&self.committed_scalars);
-    }
-
-    fn notes(&self) -> Vec<String> {
-        self.notes.clone()
     }
 }

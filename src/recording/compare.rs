@@ -5,10 +5,11 @@
 //! Step-level channels are compared by step index (the per-iteration Newton records are not
 //! compared: the two runs may iterate differently; their iteration counts per step are).
 
-use super::channels::{rerun_target, Field};
-use super::replay::{self, channel_names, decode, read_file, Decoded, RunMetadata};
-use super::rerun_sink::{self, RerunWriter};
-use super::schema;
+use super::plan::{ChannelKey, Rate};
+use super::replay::{self, read_file, RecordedPlan, RunMetadata};
+use super::rerun_sink::RerunSink;
+use super::rerun_stream::{open_rrd, TIME_TIMELINE};
+use super::sink::Sink;
 use super::RecordingError;
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
@@ -89,66 +90,43 @@ struct StepBundle {
 /// Reads a recording step by step (a step ends with its `/newton/step` message).
 struct StepReader<'a> {
     stream: mcap::MessageStream<'a>,
+    recorded: RecordedPlan,
     current: Option<StepBundle>,
-    array_names: HashMap<u16, Vec<String>>,
 }
 
 impl<'a> StepReader<'a> {
-    fn new(bytes: &'a [u8]) -> Result<Self, RecordingError> {
+    fn new(bytes: &'a [u8], meta: &RunMetadata) -> Result<Self, RecordingError> {
         Ok(Self {
             stream: mcap::MessageStream::new(bytes)
                 .map_err(|e| RecordingError::Mcap(e.to_string()))?,
+            recorded: RecordedPlan::read(bytes, meta)?,
             current: None,
-            array_names: HashMap::new(),
         })
     }
 
     fn next_step(&mut self) -> Result<Option<StepBundle>, RecordingError> {
         for message in self.stream.by_ref() {
             let message = message.map_err(|e| RecordingError::Mcap(e.to_string()))?;
-            let topic = message.channel.topic.as_str();
-            if topic == schema::NEWTON_TOPIC || topic == schema::RESIDUAL_TOPIC {
+            let Some((c, values)) = self.recorded.decode(&message)? else {
+                continue;
+            };
+            let channel = &self.recorded.plan.channels[c];
+            if channel.rate != Rate::Step {
                 continue;
             }
-            let js = match decode(&message)? {
-                Some(Decoded::Joint(js)) => js,
-                Some(Decoded::Array(array)) if topic == schema::SECTION_LOADS_TOPIC => {
-                    let names = self
-                        .array_names
-                        .entry(message.channel.id)
-                        .or_insert_with(|| channel_names(&message.channel).unwrap_or_default());
-                    let bundle = self.current.get_or_insert_with(|| StepBundle {
-                        step: message.sequence as i64,
-                        time_s: message.log_time as f64 * 1e-9,
-                        values: HashMap::new(),
-                    });
-                    for (name, &v) in names.iter().zip(&array.data) {
-                        if let Some(key) = rerun_target(topic, Field::Data, name) {
-                            bundle.values.insert(key, v);
-                        }
-                    }
-                    continue;
-                }
-                _ => continue,
-            };
-            let step = message.sequence as i64;
             let bundle = self.current.get_or_insert_with(|| StepBundle {
-                step,
+                step: message.sequence as i64,
                 time_s: message.log_time as f64 * 1e-9,
                 values: HashMap::new(),
             });
-            for (field, values) in [
-                (Field::Position, &js.position),
-                (Field::Velocity, &js.velocity),
-                (Field::Effort, &js.effort),
-            ] {
-                for (name, &v) in js.name.iter().zip(values.iter()) {
-                    if let Some(key) = rerun_target(topic, field, name) {
-                        bundle.values.insert(key, v);
+            for g in &channel.groups {
+                for (k, label) in g.labels.iter().enumerate() {
+                    if let Some(&v) = values.get(g.start + k) {
+                        bundle.values.insert((g.path.clone(), label.clone()), v);
                     }
                 }
             }
-            if topic == schema::NEWTON_STEP_TOPIC {
+            if channel.key == ChannelKey::NewtonStep {
                 return Ok(self.current.take());
             }
         }
@@ -173,8 +151,8 @@ pub fn compare(a: &Path, b: &Path, rrd: Option<&Path>) -> Result<Comparison, Rec
     let bytes_b = read_file(b)?;
     let meta_a = RunMetadata::from_records(&replay::read_metadata(&bytes_a)?)?;
     let meta_b = RunMetadata::from_records(&replay::read_metadata(&bytes_b)?)?;
-    let mut reader_a = StepReader::new(&bytes_a)?;
-    let mut reader_b = StepReader::new(&bytes_b)?;
+    let mut reader_a = StepReader::new(&bytes_a, &meta_a)?;
+    let mut reader_b = StepReader::new(&bytes_b, &meta_b)?;
     let mut groups: BTreeMap<String, Accumulator> = BTreeMap::new();
     let mut only_a = std::collections::BTreeSet::new();
     let mut only_b = std::collections::BTreeSet::new();
@@ -259,7 +237,7 @@ pub fn compare(a: &Path, b: &Path, rrd: Option<&Path>) -> Result<Comparison, Rec
     };
     if let Some(path) = rrd {
         let id = format!("compare/{}-vs-{}", meta_a.name, meta_b.name);
-        let rec = rerun_sink::open_rrd(path, &id, &id)?;
+        let rec = open_rrd(path, &id, &id)?;
         rec.log_static(
             "compare/table",
             &rerun::archetypes::TextDocument::from_markdown(comparison.table()),
@@ -269,9 +247,11 @@ pub fn compare(a: &Path, b: &Path, rrd: Option<&Path>) -> Result<Comparison, Rec
             ("compare/a/", "a ", &bytes_a),
             ("compare/b/", "b ", &bytes_b),
         ] {
-            let mut writer = RerunWriter::new(rec.clone(), prefix, 1000).with_label_prefix(label);
-            replay::replay_into(bytes, &mut writer)?;
-            writer.finish()?;
+            let mut sink = RerunSink::new(rec.clone(), prefix, 1000, None)
+                .with_label_prefix(label)
+                .without_blueprint();
+            replay::replay_into(bytes, &mut sink)?;
+            sink.finish()?;
         }
         compare_blueprint()
             .send(&rec, rerun::blueprint::BlueprintActivation::default())
@@ -321,7 +301,7 @@ fn compare_blueprint() -> rerun::blueprint::Blueprint {
     .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
     .with_time_panel(
         TimePanel::new()
-            .with_timeline(rerun_sink::TIME_TIMELINE)
+            .with_timeline(TIME_TIMELINE)
             .with_state(PanelState::Collapsed),
     )
 }

@@ -10,11 +10,14 @@ pub use crate::hull::SectionLoads;
 /// Computes the section loads along the hull from the displacement vector (global DOF, m/rad).
 pub type SectionLoadsFn = Box<dyn Fn(&[f64]) -> Vec<SectionLoads> + Send>;
 
-/// A modal coordinate to record: `q = φᵀ M x`, `q̇ = φᵀ M v` with φ mass-normalised.
+/// A modal coordinate to record and reduce: `q = φᵀ M x`, `q̇ = φᵀ M v` with φ
+/// mass-normalised (the one modal-coordinate type of the recording and the studies).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModalCoordinate {
-    /// Name (`two_node_vertical`), used in channel names.
+    /// Name (`vertical_2node`), used in channel names.
     pub name: String,
+    /// Its natural frequency (wet when in water), Hz; 0 when not known.
+    pub frequency_hz: f64,
     /// The mode shape φ on the global DOF (mass-normalised: φᵀMφ = 1), 1/√kg.
     pub shape: Vec<f64>,
     /// The product M φ on the global DOF, √kg.
@@ -22,6 +25,29 @@ pub struct ModalCoordinate {
 }
 
 impl ModalCoordinate {
+    /// From a mass-normalised mode of the (dry or wet) mass matrix `mass` of the hull DOF,
+    /// extended by zeros to `total_dofs` (device DOF).
+    pub fn from_mode(
+        name: &str,
+        mode: &crate::modal::Mode,
+        mass: &nalgebra::DMatrix<f64>,
+        total_dofs: usize,
+    ) -> Self {
+        let n = mass.nrows();
+        let phi = nalgebra::DVector::from_column_slice(&mode.shape[..n]);
+        let m_phi = mass * phi;
+        let mut mass_times_shape = vec![0.0; total_dofs];
+        mass_times_shape[..n].copy_from_slice(m_phi.as_slice());
+        let mut shape = vec![0.0; total_dofs];
+        shape[..n].copy_from_slice(&mode.shape[..n]);
+        Self {
+            name: name.into(),
+            frequency_hz: mode.frequency_hz,
+            shape,
+            mass_times_shape,
+        }
+    }
+
     /// `q = (Mφ)·x`, kg^½·m.
     pub fn project(&self, x: &[f64]) -> f64 {
         self.mass_times_shape

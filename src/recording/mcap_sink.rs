@@ -1,13 +1,20 @@
-//! The MCAP side of a recording: ROS 2 CDR messages (see [`super::schema`]) encoded and
-//! written by a background thread, so CDR encoding and chunk compression (zstd) overlap the
-//! solver; the recorder only copies the values. The queue between them is bounded, so memory
-//! stays bounded; the file is finished (summary, indexes, footer) however the run ends.
+//! The MCAP sink: one channel per plan channel, each with its own `ros2msg` schema
+//! ([`super::message`]) and the plan's description of it (fields, units, labels, display
+//! groups) as channel metadata, written once. A channel is declared with its first message, so
+//! the file declares no channel that carries none.
+//!
+//! CDR encoding and chunk compression (zstd) run on a background thread, so they overlap the
+//! solver; the recorder only copies the values. The queue between them is bounded (memory
+//! stays bounded); the file is finished (summary, indexes, footer) however the run ends.
 
-use super::cdr::{Float64MultiArray, JointStateEncoder, MultiArrayDimension, Stamp};
-use super::schema::{self, MessageType};
-use super::RecordingError;
+use super::cdr;
+use super::message::Layout;
+use super::plan::{Channel, ChannelPlan};
+use super::settings::RecordingSettings;
+use super::sink::{Emphasis, EndRecord, RunDescription, Sink, TimeIndex};
+use super::{schema, RecordingError};
 use mcap::records::{MessageHeader, Metadata};
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
@@ -22,10 +29,10 @@ const QUEUE_LENGTH: usize = 16;
 const BATCH_MESSAGES: usize = 512;
 /// Values per batch handed to the writer thread.
 const BATCH_VALUES: usize = 1 << 17;
-/// zstd level: the fastest (the data are repeated channel names and floats; level 3 costs
-/// about twice the time for a few per cent of size; LZ4 through the `mcap` crate, with its
-/// frame checksum, measured no cheaper and 35 % larger).
+/// zstd level (see docs/recording.md for the measured trade-off).
 const ZSTD_LEVEL: u32 = 1;
+/// Uncompressed chunk size, bytes.
+const CHUNK_BYTES: u64 = 1 << 20;
 /// Value buffers handed back by the writer thread for reuse.
 const SPARE_BUFFERS: usize = 4096;
 
@@ -36,29 +43,6 @@ pub fn time_to_nanos(time_s: f64) -> u64 {
     } else {
         0
     }
-}
-
-struct Header {
-    channel: ChannelId,
-    sequence: u32,
-    log_time: u64,
-}
-
-enum Command {
-    /// An encoded message.
-    Encoded(Header, Vec<u8>),
-    /// A `JointState`: `values` holds position, velocity and effort, of the given lengths;
-    /// `names` is set when the channel's names changed.
-    Joint {
-        header: Header,
-        names: Option<Arc<Vec<String>>>,
-        names_version: u64,
-        values: Vec<f64>,
-        lengths: [usize; 3],
-    },
-    /// A `Float64MultiArray` with the given layout.
-    Array(Header, Arc<Vec<MultiArrayDimension>>, Vec<f64>),
-    Metadata(Metadata),
 }
 
 /// What the finished file holds.
@@ -72,52 +56,114 @@ pub struct McapStatistics {
     pub bytes: u64,
 }
 
+/// How one channel is declared and encoded.
+struct ChannelSpec {
+    topic: String,
+    schema_name: String,
+    definition: String,
+    metadata: BTreeMap<String, String>,
+    layout: Layout,
+}
+
+impl ChannelSpec {
+    fn of(channel: &Channel) -> Self {
+        let mut metadata = BTreeMap::new();
+        metadata.insert(
+            schema::CHANNEL_METADATA.to_string(),
+            serde_json::to_string(channel).unwrap_or_default(),
+        );
+        metadata.insert("description".to_string(), channel.message.doc.clone());
+        Self {
+            topic: channel.topic.clone(),
+            schema_name: channel.message.schema_name(),
+            definition: channel.message.definition(),
+            metadata,
+            layout: channel.message.layout(),
+        }
+    }
+
+    fn run_end() -> Self {
+        let mut metadata = BTreeMap::new();
+        metadata.insert(
+            "description".to_string(),
+            "JSON {status, description, steps, time_s}: how the run ended (the last message)"
+                .to_string(),
+        );
+        Self {
+            topic: schema::RUN_END_TOPIC.to_string(),
+            schema_name: "std_msgs/msg/String".to_string(),
+            definition: "string data\n".to_string(),
+            metadata,
+            layout: Layout::default(),
+        }
+    }
+}
+
+enum Command {
+    /// Flat values of channel `channel`.
+    Values {
+        channel: usize,
+        sequence: u32,
+        log_time: u64,
+        values: Vec<f64>,
+    },
+    /// An encoded message.
+    Encoded {
+        channel: usize,
+        sequence: u32,
+        log_time: u64,
+        data: Vec<u8>,
+    },
+    Metadata(Metadata),
+}
+
 type McapWriter = mcap::Writer<BufWriter<File>>;
-
-/// A channel of the file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct ChannelId {
-    mcap: u16,
-    local: usize,
-}
-
-/// Writes an MCAP file.
-pub struct McapSink {
-    path: PathBuf,
-    setup: Option<McapWriter>,
-    sender: Option<SyncSender<Vec<Command>>>,
-    batch: Vec<Command>,
-    batch_values: usize,
-    spare: Option<Receiver<Vec<f64>>>,
-    worker: Option<JoinHandle<Result<u64, String>>>,
-    failed: Arc<AtomicBool>,
-    schemas: HashMap<MessageType, u16>,
-    /// Per channel: the names version last sent.
-    sent_versions: Vec<Option<u64>>,
-}
-
-fn mcap_error(path: &Path, e: impl std::fmt::Display) -> RecordingError {
-    RecordingError::Mcap(format!("{}: {e}", path.display()))
-}
 
 /// The writer thread's state.
 struct Worker {
     writer: McapWriter,
-    encoders: Vec<JointStateEncoder>,
-    names: Vec<Arc<Vec<String>>>,
+    specs: Vec<ChannelSpec>,
+    ids: Vec<Option<u16>>,
     buffer: Vec<u8>,
     spare: SyncSender<Vec<f64>>,
     written: u64,
 }
 
 impl Worker {
-    fn write(&mut self, header: &Header, data: &[u8]) -> Result<(), mcap::McapError> {
+    fn channel_id(&mut self, channel: usize) -> Result<u16, mcap::McapError> {
+        if let Some(id) = self.ids[channel] {
+            return Ok(id);
+        }
+        let spec = &self.specs[channel];
+        let schema = self.writer.add_schema(
+            &spec.schema_name,
+            schema::SCHEMA_ENCODING,
+            spec.definition.as_bytes(),
+        )?;
+        let id = self.writer.add_channel(
+            schema,
+            &spec.topic,
+            schema::MESSAGE_ENCODING,
+            &spec.metadata,
+        )?;
+        self.ids[channel] = Some(id);
+        Ok(id)
+    }
+
+    fn write(
+        &mut self,
+        channel: usize,
+        sequence: u32,
+        log_time: u64,
+        data: &[u8],
+    ) -> Result<(), mcap::McapError> {
+        let channel_id = self.channel_id(channel)?;
         self.writer.write_to_known_channel(
             &MessageHeader {
-                channel_id: header.channel.mcap,
-                sequence: header.sequence,
-                log_time: header.log_time,
-                publish_time: header.log_time,
+                channel_id,
+                sequence,
+                log_time,
+                publish_time: log_time,
             },
             data,
         )?;
@@ -127,56 +173,54 @@ impl Worker {
 
     fn handle(&mut self, command: Command) -> Result<(), mcap::McapError> {
         match command {
-            Command::Encoded(header, data) => self.write(&header, &data),
-            Command::Joint {
-                header,
-                names,
-                names_version,
+            Command::Values {
+                channel,
+                sequence,
+                log_time,
                 values,
-                lengths,
             } => {
-                let local = header.channel.local;
-                if self.encoders.len() <= local {
-                    self.encoders
-                        .resize_with(local + 1, || JointStateEncoder::new("world"));
-                    self.names.resize_with(local + 1, || Arc::new(Vec::new()));
-                }
-                if let Some(n) = names {
-                    self.names[local] = n;
-                }
-                let (p, rest) = values.split_at(lengths[0].min(values.len()));
-                let (v, e) = rest.split_at(lengths[1].min(rest.len()));
-                let buffer = std::mem::take(&mut self.buffer);
-                let data = self.encoders[local].encode_into(
-                    buffer,
-                    Stamp::from_nanos(header.log_time),
-                    names_version,
-                    &self.names[local],
-                    p,
-                    v,
-                    &e[..lengths[2].min(e.len())],
-                );
-                let result = self.write(&header, &data);
-                self.buffer = data;
+                let mut buffer = std::mem::take(&mut self.buffer);
+                self.specs[channel].layout.encode_into(&mut buffer, &values);
+                let result = self.write(channel, sequence, log_time, &buffer);
+                self.buffer = buffer;
                 let _ = self.spare.try_send(values);
                 result
             }
-            Command::Array(header, dim, values) => {
-                let buffer = std::mem::take(&mut self.buffer);
-                let data = Float64MultiArray::encode_parts_into(buffer, &dim, 0, &values);
-                let result = self.write(&header, &data);
-                self.buffer = data;
-                let _ = self.spare.try_send(values);
-                result
-            }
+            Command::Encoded {
+                channel,
+                sequence,
+                log_time,
+                data,
+            } => self.write(channel, sequence, log_time, &data),
             Command::Metadata(m) => self.writer.write_metadata(&m),
         }
     }
 }
 
+/// Writes an MCAP file.
+pub struct McapSink {
+    path: PathBuf,
+    settings: RecordingSettings,
+    setup: Option<McapWriter>,
+    sender: Option<SyncSender<Vec<Command>>>,
+    batch: Vec<Command>,
+    batch_values: usize,
+    spare: Option<Receiver<Vec<f64>>>,
+    worker: Option<JoinHandle<Result<u64, String>>>,
+    failed: Arc<AtomicBool>,
+    /// Index of the `/run/end` channel (after the plan's).
+    run_end: usize,
+    statistics: Option<McapStatistics>,
+}
+
+fn mcap_error(path: &Path, e: impl std::fmt::Display) -> RecordingError {
+    RecordingError::Mcap(format!("{}: {e}", path.display()))
+}
+
 impl McapSink {
-    /// Creates the file (compressed chunks of 1 MiB, CRCs, indexes and statistics on).
-    pub fn create(path: &Path) -> Result<Self, RecordingError> {
+    /// Creates the file (zstd chunks, CRCs, indexes and statistics on) for a recording with
+    /// `settings` (which decide the steps and levels it takes).
+    pub fn create(path: &Path, settings: RecordingSettings) -> Result<Self, RecordingError> {
         let file = File::create(path).map_err(|e| RecordingError::Io {
             path: path.to_path_buf(),
             source: e,
@@ -185,12 +229,14 @@ impl McapSink {
             .compression(Some(mcap::Compression::Zstd))
             .compression_level(ZSTD_LEVEL)
             .compression_threads(0)
+            .chunk_size(Some(CHUNK_BYTES))
             .profile("ros2")
             .library(format!("whipsim {}", env!("CARGO_PKG_VERSION")))
             .create(BufWriter::with_capacity(1 << 20, file))
             .map_err(|e| mcap_error(path, e))?;
         Ok(Self {
             path: path.to_path_buf(),
+            settings,
             setup: Some(writer),
             sender: None,
             batch: Vec::with_capacity(BATCH_MESSAGES),
@@ -198,108 +244,30 @@ impl McapSink {
             spare: None,
             worker: None,
             failed: Arc::new(AtomicBool::new(false)),
-            schemas: HashMap::new(),
-            sent_versions: Vec::new(),
+            run_end: 0,
+            statistics: None,
         })
     }
 
-    fn writer(&mut self) -> Result<&mut McapWriter, RecordingError> {
-        self.setup.as_mut().ok_or_else(|| {
-            RecordingError::Mcap("channels and attachments must be added before writing".into())
-        })
+    /// The file's statistics once finished.
+    pub fn statistics(&self) -> Option<&McapStatistics> {
+        self.statistics.as_ref()
     }
 
-    /// Adds a channel of `kind` on `topic` (before the first message), with extra channel
-    /// metadata.
-    pub fn add_channel(
-        &mut self,
-        topic: &str,
-        kind: MessageType,
-        extra: &[(&str, String)],
-    ) -> Result<ChannelId, RecordingError> {
-        let path = self.path.clone();
-        let schema_id = match self.schemas.get(&kind) {
-            Some(&id) => id,
-            None => {
-                let id = self
-                    .writer()?
-                    .add_schema(
-                        kind.name(),
-                        schema::SCHEMA_ENCODING,
-                        kind.definition().as_bytes(),
-                    )
-                    .map_err(|e| mcap_error(&path, e))?;
-                self.schemas.insert(kind, id);
-                id
-            }
-        };
-        let mut metadata = BTreeMap::new();
-        metadata.insert(
-            "description".to_string(),
-            schema::channel_description(topic).to_string(),
-        );
-        for (k, v) in extra {
-            metadata.insert(k.to_string(), v.clone());
-        }
-        let id = self
-            .writer()?
-            .add_channel(schema_id, topic, schema::MESSAGE_ENCODING, &metadata)
-            .map_err(|e| mcap_error(&path, e))?;
-        self.sent_versions.push(None);
-        Ok(ChannelId {
-            mcap: id,
-            local: self.sent_versions.len() - 1,
-        })
-    }
-
-    /// Writes a metadata record (any time).
-    pub fn metadata(
-        &mut self,
-        name: &str,
-        entries: BTreeMap<String, String>,
-    ) -> Result<(), RecordingError> {
-        let record = Metadata {
-            name: name.to_string(),
-            metadata: entries,
-        };
-        if let (Some(w), true) = (self.setup.as_mut(), self.batch.is_empty()) {
-            let path = self.path.clone();
-            return w.write_metadata(&record).map_err(|e| mcap_error(&path, e));
-        }
-        self.send(Command::Metadata(record), 0)
-    }
-
-    /// Attaches a file (before the first message).
-    pub fn attach(
-        &mut self,
-        name: &str,
-        media_type: &str,
-        data: &[u8],
-    ) -> Result<(), RecordingError> {
-        let path = self.path.clone();
-        let attachment = mcap::Attachment {
-            log_time: 0,
-            create_time: 0,
-            name: name.to_string(),
-            media_type: media_type.to_string(),
-            data: std::borrow::Cow::Borrowed(data),
-        };
-        self.writer()?
-            .attach(&attachment)
-            .map_err(|e| mcap_error(&path, e))
-    }
-
-    fn start(&mut self) -> Result<(), RecordingError> {
+    fn start_worker(&mut self, specs: Vec<ChannelSpec>) -> Result<(), RecordingError> {
         let Some(writer) = self.setup.take() else {
             return Ok(());
         };
+        self.run_end = specs.len();
+        let mut specs = specs;
+        specs.push(ChannelSpec::run_end());
         let (sender, receiver) = sync_channel::<Vec<Command>>(QUEUE_LENGTH);
         let (spare_sender, spare_receiver) = sync_channel::<Vec<f64>>(SPARE_BUFFERS);
         let failed = self.failed.clone();
         let mut worker = Worker {
             writer,
-            encoders: Vec::new(),
-            names: Vec::new(),
+            ids: vec![None; specs.len()],
+            specs,
             buffer: Vec::new(),
             spare: spare_sender,
             written: 0,
@@ -354,9 +322,6 @@ impl McapSink {
         if self.batch.is_empty() {
             return Ok(());
         }
-        if self.sender.is_none() {
-            self.start()?;
-        }
         if self.failed.load(Ordering::Relaxed) {
             return Err(RecordingError::Mcap(format!(
                 "{}: the writer failed (details when the file is closed)",
@@ -387,92 +352,32 @@ impl McapSink {
         v
     }
 
-    fn header(channel: ChannelId, sequence: u64, time_s: f64) -> Header {
-        Header {
-            channel,
-            sequence: sequence.min(u32::MAX as u64) as u32,
-            log_time: time_to_nanos(time_s),
-        }
-    }
-
-    /// Writes an encoded message.
-    pub fn write(
+    fn metadata(
         &mut self,
-        channel: ChannelId,
-        sequence: u64,
-        time_s: f64,
-        data: Vec<u8>,
+        name: &str,
+        entries: BTreeMap<String, String>,
     ) -> Result<(), RecordingError> {
-        let len = data.len() / 8;
-        self.send(
-            Command::Encoded(Self::header(channel, sequence, time_s), data),
-            len,
-        )
-    }
-
-    /// Writes a `std_msgs/msg/Float64MultiArray` with layout `dim`.
-    pub fn array(
-        &mut self,
-        channel: ChannelId,
-        sequence: u64,
-        time_s: f64,
-        dim: &Arc<Vec<MultiArrayDimension>>,
-        data: &[f64],
-    ) -> Result<(), RecordingError> {
-        let mut values = self.values_buffer(data.len());
-        values.extend_from_slice(data);
-        self.send(
-            Command::Array(Self::header(channel, sequence, time_s), dim.clone(), values),
-            data.len(),
-        )
-    }
-
-    /// Writes a `JointState` (stamp = simulation time). `names_version` must change whenever
-    /// `names` does.
-    #[allow(clippy::too_many_arguments)]
-    pub fn joint_state(
-        &mut self,
-        channel: ChannelId,
-        sequence: u64,
-        time_s: f64,
-        names_version: u64,
-        names: &[String],
-        position: &[f64],
-        velocity: &[f64],
-        effort: &[f64],
-    ) -> Result<(), RecordingError> {
-        let names = if self.sent_versions[channel.local] != Some(names_version) {
-            self.sent_versions[channel.local] = Some(names_version);
-            Some(Arc::new(names.to_vec()))
-        } else {
-            None
+        let record = Metadata {
+            name: name.to_string(),
+            metadata: entries,
         };
-        let total = position.len() + velocity.len() + effort.len();
-        let mut values = self.values_buffer(total);
-        values.extend_from_slice(position);
-        values.extend_from_slice(velocity);
-        values.extend_from_slice(effort);
-        self.send(
-            Command::Joint {
-                header: Self::header(channel, sequence, time_s),
-                names,
-                names_version,
-                values,
-                lengths: [position.len(), velocity.len(), effort.len()],
-            },
-            total,
-        )
+        if let Some(w) = self.setup.as_mut() {
+            let path = self.path.clone();
+            return w.write_metadata(&record).map_err(|e| mcap_error(&path, e));
+        }
+        self.send(Command::Metadata(record), 0)
     }
 
     /// Finishes the file: summary, indexes, statistics, footer.
-    pub fn finish(&mut self) -> Result<McapStatistics, RecordingError> {
-        let sent = self.send_batch();
-        if self.sender.is_none() && self.worker.is_none() {
-            if let Some(mut w) = self.setup.take() {
-                // nothing was written: finish from here
-                w.finish().map_err(|e| mcap_error(&self.path, e))?;
-            }
+    fn close(&mut self) -> Result<McapStatistics, RecordingError> {
+        if let Some(s) = &self.statistics {
+            return Ok(s.clone());
         }
+        if self.setup.is_some() {
+            // nothing was ever started: the worker finishes the empty file
+            self.start_worker(Vec::new())?;
+        }
+        let sent = self.send_batch();
         self.sender = None; // closes the queue
         let written = match self.worker.take() {
             Some(worker) => match worker.join() {
@@ -484,16 +389,93 @@ impl McapSink {
         };
         sent?;
         let bytes = std::fs::metadata(&self.path).map(|m| m.len()).unwrap_or(0);
-        Ok(McapStatistics {
+        let statistics = McapStatistics {
             path: self.path.clone(),
             messages: written,
             bytes,
-        })
+        };
+        self.statistics = Some(statistics.clone());
+        Ok(statistics)
+    }
+}
+
+impl Sink for McapSink {
+    fn wants(&self, channel: &Channel, step: usize, emphasis: Emphasis) -> bool {
+        emphasis
+            .level(&self.settings, step)
+            .is_some_and(|level| channel.recorded_at(level))
+    }
+
+    fn start(&mut self, plan: &ChannelPlan, run: &RunDescription) -> Result<(), RecordingError> {
+        self.metadata(schema::RUN_METADATA, run.metadata.clone())?;
+        let path = self.path.clone();
+        if let (Some(w), Some((name, bytes))) = (self.setup.as_mut(), &run.config_file) {
+            w.attach(&mcap::Attachment {
+                log_time: 0,
+                create_time: 0,
+                name: name.clone(),
+                media_type: "application/toml".to_string(),
+                data: std::borrow::Cow::Borrowed(bytes),
+            })
+            .map_err(|e| mcap_error(&path, e))?;
+        }
+        self.start_worker(plan.channels.iter().map(ChannelSpec::of).collect())
+    }
+
+    fn write(
+        &mut self,
+        channel: usize,
+        index: &TimeIndex,
+        values: &[f64],
+    ) -> Result<(), RecordingError> {
+        let mut buffer = self.values_buffer(values.len());
+        buffer.extend_from_slice(values);
+        let sequence = index
+            .iteration
+            .unwrap_or(index.step)
+            .clamp(0, u32::MAX as i64) as u32;
+        self.send(
+            Command::Values {
+                channel,
+                sequence,
+                log_time: time_to_nanos(index.time_s),
+                values: buffer,
+            },
+            values.len(),
+        )
+    }
+
+    fn end(&mut self, record: &EndRecord) -> Result<(), RecordingError> {
+        if self.setup.is_some() {
+            self.start_worker(Vec::new())?;
+        }
+        let json = serde_json::to_string(record).unwrap_or_default();
+        let run_end = self.run_end;
+        let written = self.send(
+            Command::Encoded {
+                channel: run_end,
+                sequence: record.steps.min(u32::MAX as usize) as u32,
+                log_time: time_to_nanos(record.time_s),
+                data: cdr::encode_string(&json),
+            },
+            0,
+        );
+        let mut entries = BTreeMap::new();
+        entries.insert("status".to_string(), record.status.clone());
+        entries.insert("description".to_string(), record.description.clone());
+        entries.insert("steps".to_string(), record.steps.to_string());
+        entries.insert("time_s".to_string(), format!("{:e}", record.time_s));
+        let metadata = self.metadata(schema::RUN_END_METADATA, entries);
+        written.and(metadata)
+    }
+
+    fn finish(&mut self) -> Result<(), RecordingError> {
+        self.close().map(drop)
     }
 }
 
 impl Drop for McapSink {
     fn drop(&mut self) {
-        let _ = self.finish();
+        let _ = self.close();
     }
 }

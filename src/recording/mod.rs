@@ -1,15 +1,17 @@
 //! Recording: every state variable, Newton residual and force component of a run, to a Rerun
-//! `.rrd` file and an MCAP file, through the solver's observer seam.
+//! `.rrd` file and an MCAP file (and to in-memory sinks), through the solver's observer seam.
 //!
-//! - [`Recorder`] is the [`crate::solver::Observer`] that writes both files; it is given
-//!   [`RecordingSettings`] (level `full | steps | summary`, decimation, a traced step range) and
-//!   a [`RecordingContext`] (study, run id, resolved configuration, hull geometry, section loads,
-//!   modal coordinates).
-//! - Rerun: entity roots `state/`, `forces/`, `newton/`, `energy/`, `bubble/`, `hull/`, `run/`;
-//!   timelines `sim_time`, `step`, `newton_iteration`; one entity per physical vector
-//!   ([`channels`]); columns sent in blocks; a default layout.
-//! - MCAP: ROS 2 CDR topics documented in [`schema`]; metadata, the configuration attached,
-//!   zstd chunks, log time = simulation time.
+//! - [`ChannelPlan`]: every channel of a run with a typed [`ChannelKey`], its own message
+//!   definition (field names, units, labels) and display groups, built once at the start from
+//!   the system, the ledger's components and the [`RecordingContext`].
+//! - [`Sink`]: the one seam of MCAP ([`McapSink`]), Rerun ([`RerunSink`]), the in-memory
+//!   [`MemorySink`] and a study's reductions; each loops over the plan.
+//! - [`Recorder`]: the [`crate::solver::Observer`] that computes each channel's values once per
+//!   step and hands them to every sink that takes them ([`RecordingSettings`]: level
+//!   `full | steps | summary`, decimation, a traced step range).
+//! - MCAP: this project's own ROS 2 messages (`whipsim_msgs/msg/…`, CDR), see [`schema`] and
+//!   `docs/recording.md`; Rerun: one entity per display group, timelines `sim_time`, `step`,
+//!   `newton_iteration`, a default layout.
 //! - Durable: a failed, interrupted or panicking run leaves files the official readers open,
 //!   ending with a record of how the run ended. [`install_interrupt_handler`] wires Ctrl-C to
 //!   [`crate::solver::Analysis::stop_flag`].
@@ -17,33 +19,43 @@
 //!
 //! Only this module names `rerun`, `mcap` and `indicatif`.
 
+mod blueprint;
 pub mod cdr;
-pub mod channels;
 pub mod compare;
 mod context;
+mod description;
 mod interrupt;
 mod mcap_sink;
+mod memory_sink;
+pub mod message;
+pub mod plan;
 mod progress;
 mod recorder;
 pub mod replay;
 mod rerun_sink;
+mod rerun_stream;
 mod run_dir;
+mod sampler;
 pub mod schema;
 mod series;
 mod settings;
+mod sink;
 
+pub use blueprint::{default_blueprint, LayoutContent};
 pub use context::{ModalCoordinate, RecordingContext, SectionLoads, SectionLoadsFn};
 pub use interrupt::install_interrupt_handler;
-pub use mcap_sink::{time_to_nanos, McapStatistics};
+pub use mcap_sink::{time_to_nanos, McapSink, McapStatistics};
+pub use memory_sink::{ChannelHistory, MemorySink};
+pub use plan::{Channel, ChannelKey, ChannelPlan, Group, Rate, StateQuantity};
 pub use progress::ProgressObserver;
-pub use recorder::{EndRecord, Recorder, RecordingStatistics};
-pub use rerun_sink::{
-    default_blueprint, LayoutContent, APPLICATION_ID, ITERATION_TIMELINE, STEP_TIMELINE,
-    TIME_TIMELINE,
-};
+pub use recorder::{Recorder, RecordingStatistics};
+pub use rerun_sink::RerunSink;
+pub use rerun_stream::{APPLICATION_ID, ITERATION_TIMELINE, STEP_TIMELINE, TIME_TIMELINE};
 pub use run_dir::{check_name, RunDirectory};
+pub use sampler::IterationRecord;
 pub use series::{write_series_rrd, Series};
 pub use settings::{RecordingLevel, RecordingSettings, StepRange};
+pub use sink::{Emphasis, EndRecord, RunDescription, Sink, TimeIndex};
 
 use std::path::PathBuf;
 

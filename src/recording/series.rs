@@ -2,7 +2,7 @@
 //! histories that is not a solver run. Each series is one entity on the `sim_time` timeline,
 //! sent as columns; the text is logged static.
 
-use super::rerun_sink::{open_rrd, TIME_TIMELINE};
+use super::rerun_stream::{open_rrd, TIME_TIMELINE};
 use super::RecordingError;
 use rerun::archetypes::{Scalars, SeriesLines, TextDocument};
 use rerun::TimeColumn;

@@ -13,5 +13,5 @@ pub mod runner;
 pub use cli::{budget_main, study_main, StudyArgs};
 pub use comparison::comparison_main;
 pub use config::{Case, CaseSpec, StudyFile, StudyHeader};
-pub use probe::{Histories, ModalProjection, StationHistory, StudyProbe};
+pub use probe::{Histories, StationHistory, StudyProbe};
 pub use runner::{run_case, run_study, CaseOutcome, CaseSummary, RunOptions};

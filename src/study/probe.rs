@@ -1,53 +1,15 @@
-//! The study's own observer: collects the histories a study reports on (modal coordinates,
-//! bending moment amidships and its envelope, vertical velocities, bubble radius, energy per
-//! mechanism). Memory: a few doubles per step.
+//! The study's reductions: a recording sink that collects the histories a study reports on
+//! (modal coordinates, bending moment amidships and its envelope, motion and loads at the
+//! gauge stations, bubble radius, energy per mechanism) from the channel plan's values, so
+//! nothing is computed twice. Memory: a few doubles per step.
 
-use crate::dof::{hull_dof, NodeDof};
-use crate::force::EnergyRole;
 use crate::hull::Hull;
-use crate::modal::Mode;
-use crate::solver::{Observer, ObserverError, StepEvent};
-use std::sync::Arc;
-
-/// A modal coordinate to follow: q = φᵀ M x.
-#[derive(Debug, Clone)]
-pub struct ModalProjection {
-    /// `vertical_2node`, …
-    pub name: String,
-    /// Its natural frequency, Hz.
-    pub frequency_hz: f64,
-    /// φ over the global DOF (zero on device DOF), 1/√kg.
-    pub shape: Vec<f64>,
-    /// M φ over the global DOF.
-    pub mass_times_shape: Vec<f64>,
-}
-
-impl ModalProjection {
-    /// From a mass-normalised mode of the (dry or wet) mass matrix `mass` (hull DOF).
-    pub fn new(name: &str, mode: &Mode, mass: &nalgebra::DMatrix<f64>, total_dofs: usize) -> Self {
-        let n = mass.nrows();
-        let phi = nalgebra::DVector::from_column_slice(&mode.shape[..n]);
-        let m_phi = mass * phi;
-        let mut v = vec![0.0; total_dofs];
-        v[..n].copy_from_slice(m_phi.as_slice());
-        let mut shape = vec![0.0; total_dofs];
-        shape[..n].copy_from_slice(&mode.shape[..n]);
-        Self {
-            name: name.into(),
-            frequency_hz: mode.frequency_hz,
-            shape,
-            mass_times_shape: v,
-        }
-    }
-
-    fn project(&self, x: &[f64]) -> f64 {
-        self.mass_times_shape
-            .iter()
-            .zip(x)
-            .map(|(a, b)| a * b)
-            .sum()
-    }
-}
+use crate::recording::plan::BUBBLE_RADIUS;
+use crate::recording::{
+    Channel, ChannelKey, ChannelPlan, Emphasis, RecordingError, RunDescription, Sink,
+    StateQuantity, TimeIndex,
+};
+use std::sync::{Arc, Mutex};
 
 /// The motion and the internal loads at one hull station, every step (for gauges).
 #[derive(Debug, Clone, Default, serde::Serialize)]
@@ -111,28 +73,37 @@ pub struct Histories {
     pub energy_j: Vec<Vec<f64>>,
 }
 
-/// Collects [`Histories`] during a run.
+/// Where the probe finds its values in the channel plan.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Source {
+    Ignored,
+    Modal,
+    Sections,
+    State(StateQuantity),
+    Bubble,
+    Energy,
+}
+
+/// Reduces a run to [`Histories`]: a recording sink that takes the plan's modal coordinates,
+/// section loads (computed once per step by the recorder), state, bubble and energy channels
+/// at every step. Share [`StudyProbe::histories`] before handing the probe to the recorder.
 pub struct StudyProbe {
-    hull: Arc<Hull>,
-    projections: Vec<ModalProjection>,
     midship: usize,
-    bubble_scalar: Option<(usize, usize)>,
-    energy_components: Vec<usize>,
-    /// The histories so far.
-    pub histories: Histories,
+    nodes: usize,
+    stations: usize,
+    sources: Vec<Source>,
+    dissipated: Vec<usize>,
+    histories: Arc<Mutex<Histories>>,
 }
 
 impl StudyProbe {
-    /// A probe on `hull` following `projections` and the vertical velocity at `velocity_nodes`.
-    pub fn new(
-        hull: Arc<Hull>,
-        projections: Vec<ModalProjection>,
-        velocity_nodes: Vec<usize>,
-    ) -> Self {
+    /// A probe on `hull` following the modes `modal_names` (the recording context's modal
+    /// coordinates, in order) and the vertical velocity at `velocity_nodes`.
+    pub fn new(hull: &Hull, modal_names: Vec<String>, velocity_nodes: Vec<usize>) -> Self {
         let n = hull.node_count();
         let histories = Histories {
-            modal: vec![Vec::new(); projections.len()],
-            modal_names: projections.iter().map(|p| p.name.clone()).collect(),
+            modal: vec![Vec::new(); modal_names.len()],
+            modal_names,
             station_x_m: hull.node_x(),
             vertical_moment_envelope_nm: vec![0.0; n],
             lateral_moment_envelope_nm: vec![0.0; n],
@@ -150,94 +121,155 @@ impl StudyProbe {
         };
         Self {
             midship: hull.midship_node(),
-            hull,
-            projections,
-            bubble_scalar: None,
-            energy_components: Vec::new(),
-            histories,
+            nodes: n,
+            stations: 0,
+            sources: Vec::new(),
+            dissipated: Vec::new(),
+            histories: Arc::new(Mutex::new(histories)),
         }
     }
 
-    fn record(&mut self, e: &StepEvent) {
-        let h = &mut self.histories;
-        h.time_s.push(e.time);
-        for (k, p) in self.projections.iter().enumerate() {
-            h.modal[k].push(p.project(e.x));
-        }
-        let loads = self.hull.section_loads(e.x);
-        h.midship_vertical_moment_nm
-            .push(loads[self.midship].vertical_moment_nm);
-        h.midship_lateral_moment_nm
-            .push(loads[self.midship].lateral_moment_nm);
-        for (i, l) in loads.iter().enumerate() {
-            h.vertical_moment_envelope_nm[i] =
-                h.vertical_moment_envelope_nm[i].max(l.vertical_moment_nm.abs());
-            h.lateral_moment_envelope_nm[i] =
-                h.lateral_moment_envelope_nm[i].max(l.lateral_moment_nm.abs());
-        }
-        for (k, &node) in h.velocity_nodes.iter().enumerate() {
-            let (w, v) = (hull_dof(node, NodeDof::W), hull_dof(node, NodeDof::V));
-            h.vertical_velocity_m_per_s[k].push(e.v[w]);
-            let s = &mut h.stations[k];
-            s.vertical_displacement_m.push(e.x[w]);
-            s.vertical_velocity_m_per_s.push(e.v[w]);
-            s.vertical_acceleration_m_per_s2.push(e.a[w]);
-            s.vertical_bending_moment_nm
-                .push(loads[node].vertical_moment_nm);
-            s.vertical_shear_force_n.push(loads[node].vertical_shear_n);
-            s.lateral_displacement_m.push(e.x[v]);
-            s.lateral_velocity_m_per_s.push(e.v[v]);
-            s.lateral_acceleration_m_per_s2.push(e.a[v]);
-            s.lateral_bending_moment_nm
-                .push(loads[node].lateral_moment_nm);
-            s.lateral_shear_force_n.push(loads[node].lateral_shear_n);
-        }
-        if let Some((m, s)) = self.bubble_scalar {
-            let values = e.system.scalar_values();
-            h.bubble_radius_m
-                .push(values.get(m).and_then(|v| v.get(s)).copied().unwrap_or(0.0));
-        }
-        for (series, &c) in self.energy_components.iter().enumerate() {
-            h.energy_j[series].push(e.energy.components[c].dissipated_j);
-        }
-        let input = e.energy.work_input_j;
-        if let Some(last) = h.energy_j.last_mut() {
-            last.push(input);
-        }
+    /// The histories, filled as the run goes.
+    pub fn histories(&self) -> Arc<Mutex<Histories>> {
+        self.histories.clone()
     }
 }
 
-impl Observer for StudyProbe {
-    fn on_start(&mut self, start: &crate::solver::RunStart) -> Result<(), ObserverError> {
-        let models = start.system.models();
-        self.bubble_scalar = models.iter().enumerate().find_map(|(m, info)| {
-            info.scalar_names
-                .iter()
-                .position(|n| n == "bubble_radius_m")
-                .map(|s| (m, s))
-        });
-        let mut k = 0;
-        for info in models {
-            for c in &info.components {
-                let dissipating = matches!(c.role, EnergyRole::Dissipative)
-                    || (c.role == EnergyRole::Potential && info.name != "hull");
-                if dissipating {
-                    self.energy_components.push(k);
-                    self.histories
-                        .energy_names
-                        .push(format!("{}/{}", info.name, c.name));
+/// The section-load quantity index of the vertical and lateral shear and bending moment.
+const VERTICAL_SHEAR: usize = 1;
+const LATERAL_SHEAR: usize = 2;
+const VERTICAL_MOMENT: usize = 4;
+const LATERAL_MOMENT: usize = 5;
+
+impl Sink for StudyProbe {
+    fn wants(&self, channel: &Channel, _step: usize, _emphasis: Emphasis) -> bool {
+        matches!(
+            channel.key,
+            ChannelKey::ModalCoordinates
+                | ChannelKey::SectionLoads
+                | ChannelKey::State { .. }
+                | ChannelKey::Bubble
+                | ChannelKey::Energy
+        )
+    }
+
+    fn start(&mut self, plan: &ChannelPlan, _run: &RunDescription) -> Result<(), RecordingError> {
+        let mut h = self.histories.lock().unwrap_or_else(|p| p.into_inner());
+        self.sources = plan
+            .channels
+            .iter()
+            .map(|c| match c.key {
+                ChannelKey::ModalCoordinates => Source::Modal,
+                ChannelKey::SectionLoads => {
+                    self.stations = c.groups[0].labels.len();
+                    Source::Sections
                 }
-                k += 1;
-            }
-        }
-        self.histories.energy_names.push("input".into());
-        self.histories.energy_j = vec![Vec::new(); self.histories.energy_names.len()];
-        self.record(&start.initial);
+                ChannelKey::State { quantity } if plan.nodes == self.nodes => {
+                    Source::State(quantity)
+                }
+                ChannelKey::Bubble => Source::Bubble,
+                ChannelKey::Energy => {
+                    // every dissipating mechanism: the dissipative components and the
+                    // hysteresis of potential ones, except the hull's own strain energy
+                    if let Some(g) = c.groups.iter().find(|g| g.path == "energy/dissipated") {
+                        for (k, label) in g.labels.iter().enumerate() {
+                            if !label.starts_with("hull/") {
+                                self.dissipated.push(g.start + k);
+                                h.energy_names.push(label.clone());
+                            }
+                        }
+                    }
+                    h.energy_names.push("input".into());
+                    Source::Energy
+                }
+                _ => Source::Ignored,
+            })
+            .collect();
+        h.energy_j = vec![Vec::new(); h.energy_names.len()];
         Ok(())
     }
 
-    fn on_step(&mut self, e: &StepEvent) -> Result<(), ObserverError> {
-        self.record(e);
+    fn write(
+        &mut self,
+        channel: usize,
+        index: &TimeIndex,
+        values: &[f64],
+    ) -> Result<(), RecordingError> {
+        let mut guard = self.histories.lock().unwrap_or_else(|p| p.into_inner());
+        let h = &mut *guard;
+        let at = |k: usize| values.get(k).copied().unwrap_or(f64::NAN);
+        match self
+            .sources
+            .get(channel)
+            .copied()
+            .unwrap_or(Source::Ignored)
+        {
+            Source::Ignored => {}
+            Source::Modal => {
+                for (k, q) in h.modal.iter_mut().enumerate() {
+                    q.push(at(2 * k));
+                }
+            }
+            Source::Sections => {
+                let s = self.stations;
+                let load = |q: usize, i: usize| at(q * s + i);
+                if self.midship < s {
+                    h.midship_vertical_moment_nm
+                        .push(load(VERTICAL_MOMENT, self.midship));
+                    h.midship_lateral_moment_nm
+                        .push(load(LATERAL_MOMENT, self.midship));
+                }
+                for i in 0..s.min(h.vertical_moment_envelope_nm.len()) {
+                    h.vertical_moment_envelope_nm[i] =
+                        h.vertical_moment_envelope_nm[i].max(load(VERTICAL_MOMENT, i).abs());
+                    h.lateral_moment_envelope_nm[i] =
+                        h.lateral_moment_envelope_nm[i].max(load(LATERAL_MOMENT, i).abs());
+                }
+                for station in &mut h.stations {
+                    let i = station.node;
+                    station
+                        .vertical_bending_moment_nm
+                        .push(load(VERTICAL_MOMENT, i));
+                    station.vertical_shear_force_n.push(load(VERTICAL_SHEAR, i));
+                    station
+                        .lateral_bending_moment_nm
+                        .push(load(LATERAL_MOMENT, i));
+                    station.lateral_shear_force_n.push(load(LATERAL_SHEAR, i));
+                }
+            }
+            Source::State(quantity) => {
+                // nodal vectors: u of every node, then v, then w, …
+                let n = self.nodes;
+                for (k, station) in h.stations.iter_mut().enumerate() {
+                    let (v, w) = (at(n + station.node), at(2 * n + station.node));
+                    match quantity {
+                        StateQuantity::Displacement => {
+                            station.vertical_displacement_m.push(w);
+                            station.lateral_displacement_m.push(v);
+                        }
+                        StateQuantity::Velocity => {
+                            station.vertical_velocity_m_per_s.push(w);
+                            station.lateral_velocity_m_per_s.push(v);
+                            h.vertical_velocity_m_per_s[k].push(w);
+                        }
+                        StateQuantity::Acceleration => {
+                            station.vertical_acceleration_m_per_s2.push(w);
+                            station.lateral_acceleration_m_per_s2.push(v);
+                        }
+                    }
+                }
+            }
+            Source::Bubble => h.bubble_radius_m.push(at(BUBBLE_RADIUS)),
+            Source::Energy => {
+                h.time_s.push(index.time_s);
+                for (series, &k) in self.dissipated.iter().enumerate() {
+                    h.energy_j[series].push(at(k));
+                }
+                if let Some(last) = h.energy_j.last_mut() {
+                    last.push(at(2)); // work input
+                }
+            }
+        }
         Ok(())
     }
 }

@@ -3,7 +3,7 @@
 //! whipping bending moment.
 
 use super::config::{Case, StudyFile, StudyHeader};
-use super::probe::{Histories, ModalProjection, StudyProbe};
+use super::probe::{Histories, StudyProbe};
 use crate::damping::ModeRef;
 use crate::force::EnergyRole;
 use crate::identification::{identify_damping, DecaySettings};
@@ -191,11 +191,11 @@ pub fn run_case(
         (Some(m), Some(w)) => (m.clone(), w.clone()),
         _ => (scenario.dry_modes.clone(), hull.mass().to_dense()),
     };
-    let projections: Vec<ModalProjection> = IDENTIFIED
+    let projections: Vec<ModalCoordinate> = IDENTIFIED
         .iter()
         .filter_map(|r| {
             r.find(&modes)
-                .map(|m| ModalProjection::new(&r.to_string(), m, &mass, total))
+                .map(|m| ModalCoordinate::from_mode(&r.to_string(), m, &mass, total))
         })
         .collect();
     let stations = header.velocity_stations_m.clone().unwrap_or_else(|| {
@@ -214,43 +214,48 @@ pub fn run_case(
         .map_err(|e| anyhow::anyhow!("case `{}`: {e}", case.name))?;
     analysis.set_stop_flag(stop);
 
-    let mut probe = StudyProbe::new(hull.clone(), projections.clone(), velocity_nodes.clone());
-    let mut recorder = None;
+    let probe = StudyProbe::new(
+        &hull,
+        projections.iter().map(|p| p.name.clone()).collect(),
+        velocity_nodes.clone(),
+    );
+    let histories = probe.histories();
+    let section_hull = hull.clone();
+    let context = RecordingContext::new(format!("{study}-{}", case.name), run_id.to_string())
+        .with_config(resolved.clone())
+        .with_hull(hull.node_x().iter().map(|&x| [x, 0.0, 0.0]).collect())
+        .with_section_loads(Box::new(move |x: &[f64]| section_hull.section_loads(x)));
+    let context = projections
+        .iter()
+        .fold(context, |c, p| c.with_modal_coordinate(p.clone()));
     let mut recording_dir = None;
     let mut case_dir: Option<RunDirectory> = None;
-    if let Some(settings) = &options.recording {
-        let dir = RunDirectory::create(&options.root.join(study), run_id, &case.name)?;
-        let section_hull = hull.clone();
-        let context = RecordingContext::new(format!("{study}-{}", case.name), run_id.to_string())
-            .with_config(resolved.clone())
-            .with_hull(hull.node_x().iter().map(|&x| [x, 0.0, 0.0]).collect())
-            .with_section_loads(Box::new(move |x: &[f64]| section_hull.section_loads(x)));
-        let context = projections.iter().fold(context, |c, p| {
-            c.with_modal_coordinate(ModalCoordinate {
-                name: p.name.clone(),
-                shape: p.shape.clone(),
-                mass_times_shape: p.mass_times_shape.clone(),
-            })
-        });
-        recording_dir = Some(dir.path.display().to_string());
-        recorder = Some(Recorder::in_directory(settings.clone(), context, &dir)?);
-        case_dir = Some(dir);
-    }
+    let recorder = match &options.recording {
+        Some(settings) => {
+            let dir = RunDirectory::create(&options.root.join(study), run_id, &case.name)?;
+            recording_dir = Some(dir.path.display().to_string());
+            let recorder = Recorder::in_directory(settings.clone(), context, &dir)?;
+            case_dir = Some(dir);
+            recorder
+        }
+        None => Recorder::to_files(RecordingSettings::default(), context, None, None)?,
+    };
+    let mut recorder = recorder.without_summary().with_sink(Box::new(probe));
     let mut progress = if options.progress {
         ProgressObserver::new()
     } else {
         ProgressObserver::hidden()
     };
     let report = {
-        let mut observers = Observers::new().with(&mut probe).with(&mut progress);
-        if let Some(r) = recorder.as_mut() {
-            observers = observers.with(r as &mut dyn Observer);
-        }
+        let mut observers = Observers::new()
+            .with(&mut recorder as &mut dyn Observer)
+            .with(&mut progress);
         analysis.run(steps, &mut observers)
     };
+    let recording_summary = recorder.summary_json();
     drop(recorder);
 
-    let histories = probe.histories;
+    let histories = std::mem::take(&mut *histories.lock().unwrap_or_else(|p| p.into_inner()));
     let identification: Vec<ModeIdentification> = projections
         .iter()
         .enumerate()
@@ -355,12 +360,8 @@ pub fn run_case(
         recording_dir,
     };
     if let Some(dir) = &case_dir {
-        // the recorder wrote summary.json (steps, iterations, wall time, ledger); add the study's
-        let mut value = std::fs::read_to_string(dir.summary())
-            .ok()
-            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-            .filter(|v| v.is_object())
-            .unwrap_or_else(|| serde_json::json!({}));
+        // one summary.json: the recording's part, the case and the solver's report
+        let mut value = recording_summary;
         value["case"] = serde_json::to_value(&summary)?;
         value["report"] = serde_json::to_value(&report)?;
         dir.write_summary(&value)?;

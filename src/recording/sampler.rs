@@ -1,0 +1,207 @@
+//! Computes the values of each channel of a [`ChannelPlan`] from a step or a Newton iteration:
+//! once per step and channel, whatever the number of sinks that take them.
+
+use super::context::{ModalCoordinate, SectionLoads, SectionLoadsFn};
+use super::plan::{ChannelKey, ChannelPlan, EnergyTerm, StateQuantity};
+use super::RecordingError;
+use crate::solver::{IterationEvent, StepEvent};
+
+/// One Newton iteration as the recorder keeps it (the event without its borrowed residual).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IterationRecord {
+    /// Step being solved.
+    pub step: usize,
+    /// Time at the end of that step, s.
+    pub time: f64,
+    /// Index in the step (0 = predictor).
+    pub iteration: usize,
+    /// Global iteration counter.
+    pub global_iteration: u64,
+    /// ∞-norm of the residual before the solve, N or N·m.
+    pub residual_norm_inf: f64,
+    /// Residual over the force scale, dimensionless.
+    pub relative_residual: f64,
+    /// ∞-norm of the increment applied, m or rad.
+    pub increment_norm_inf: f64,
+    /// Whether the tangent was rebuilt.
+    pub tangent_rebuilt: bool,
+}
+
+impl From<&IterationEvent<'_>> for IterationRecord {
+    fn from(e: &IterationEvent<'_>) -> Self {
+        Self {
+            step: e.step,
+            time: e.time,
+            iteration: e.iteration,
+            global_iteration: e.global_iteration,
+            residual_norm_inf: e.residual_norm,
+            relative_residual: e.relative_residual,
+            increment_norm_inf: e.increment_norm,
+            tangent_rebuilt: e.tangent_rebuilt,
+        }
+    }
+}
+
+/// Fills channel values.
+pub struct Sampler {
+    dof_order: Vec<usize>,
+    section_loads: Option<SectionLoadsFn>,
+    stations: usize,
+    modes: Vec<ModalCoordinate>,
+}
+
+impl Sampler {
+    /// A sampler for `plan`, with the context's section loads and modes.
+    pub fn new(
+        plan: &ChannelPlan,
+        section_loads: Option<SectionLoadsFn>,
+        modes: Vec<ModalCoordinate>,
+    ) -> Self {
+        let stations = plan
+            .find(|k| *k == ChannelKey::SectionLoads)
+            .map_or(0, |c| plan.channels[c].groups[0].labels.len());
+        Self {
+            dof_order: plan.dof_order.clone(),
+            section_loads,
+            stations,
+            modes,
+        }
+    }
+
+    fn nodal(&self, vector: &[f64], out: &mut Vec<f64>) {
+        out.extend(self.dof_order.iter().map(|&i| vector[i]));
+    }
+
+    /// The values of a per-step channel at `event`, into `out` (cleared).
+    pub fn step_values(
+        &self,
+        key: &ChannelKey,
+        event: &StepEvent,
+        out: &mut Vec<f64>,
+    ) -> Result<(), RecordingError> {
+        out.clear();
+        let system = event.system;
+        match key {
+            ChannelKey::State { quantity } => self.nodal(
+                match quantity {
+                    StateQuantity::Displacement => event.x,
+                    StateQuantity::Velocity => event.v,
+                    StateQuantity::Acceleration => event.a,
+                },
+                out,
+            ),
+            ChannelKey::Forces { model, .. } => {
+                for component in &system.component_forces()[*model] {
+                    self.nodal(component, out);
+                }
+            }
+            ChannelKey::Energy => {
+                let e = event.energy;
+                out.extend([
+                    e.kinetic_j,
+                    e.potential_j,
+                    e.work_input_j,
+                    e.dissipated_j,
+                    e.initial_mechanical_j,
+                    e.balance_error_j,
+                    e.balance_error_relative,
+                ]);
+                for term in EnergyTerm::ALL {
+                    let mut k = 0;
+                    for m in system.models() {
+                        for c in &m.components {
+                            let booked = &e.components[k];
+                            k += 1;
+                            if term.applies(c.role) {
+                                out.push(match term {
+                                    EnergyTerm::Dissipated => booked.dissipated_j,
+                                    EnergyTerm::Input => booked.input_j,
+                                    EnergyTerm::Stored => booked.stored_j,
+                                    EnergyTerm::AbsorbedWork => booked.absorbed_work_j,
+                                });
+                            }
+                        }
+                    }
+                }
+            }
+            ChannelKey::Bubble => {
+                let b = system
+                    .bubble()
+                    .map(|b| b.bubble_sample(event.time))
+                    .unwrap_or_default();
+                out.extend(b.centre_m);
+                out.extend([
+                    b.radius_m,
+                    b.radius_rate_m_s,
+                    b.migration_velocity_m_s,
+                    b.gas_pressure_pa,
+                    b.pulse as f64,
+                    if b.active { 1.0 } else { 0.0 },
+                ]);
+            }
+            ChannelKey::Diagnostics { model, .. } => system.model_scalars(*model, out),
+            ChannelKey::ModalCoordinates => {
+                for mode in &self.modes {
+                    out.push(mode.project(event.x));
+                    out.push(mode.project(event.v));
+                }
+            }
+            ChannelKey::SectionLoads => {
+                if let Some(f) = &self.section_loads {
+                    let loads = f(event.x);
+                    if loads.len() != self.stations {
+                        return Err(RecordingError::InvalidContext {
+                            field: "section_loads",
+                            reason: format!(
+                                "returned {} stations at step {}, {} at the start",
+                                loads.len(),
+                                event.step,
+                                self.stations
+                            ),
+                        });
+                    }
+                    for q in 0..SectionLoads::QUANTITIES.len() {
+                        out.extend(loads.iter().map(|l| l.values()[q]));
+                    }
+                }
+            }
+            ChannelKey::NewtonStep => out.push(event.iterations as f64),
+            ChannelKey::NewtonIteration | ChannelKey::Residual => {}
+        }
+        Ok(())
+    }
+
+    /// The values of a per-iteration channel, into `out` (cleared); `false` when there is
+    /// nothing to write (no residual vector was kept).
+    pub fn iteration_values(
+        &self,
+        key: &ChannelKey,
+        it: &IterationRecord,
+        residual: Option<&[f64]>,
+        out: &mut Vec<f64>,
+    ) -> bool {
+        out.clear();
+        match key {
+            ChannelKey::NewtonIteration => {
+                out.extend([
+                    it.step as f64,
+                    it.iteration as f64,
+                    it.global_iteration as f64,
+                    it.residual_norm_inf,
+                    it.relative_residual,
+                    it.increment_norm_inf,
+                    if it.tangent_rebuilt { 1.0 } else { 0.0 },
+                ]);
+                true
+            }
+            ChannelKey::Residual => match residual {
+                Some(r) => {
+                    self.nodal(r, out);
+                    true
+                }
+                None => false,
+            },
+            _ => false,
+        }
+    }
+}
