@@ -10,12 +10,12 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-use whipsim::recording::cdr::{decode_string, Float64MultiArray, JointState};
+use whipsim::recording::cdr::decode_string;
 use whipsim::recording::compare::compare;
-use whipsim::recording::replay::{read_metadata, replay};
+use whipsim::recording::replay::{read_metadata, replay, RecordedPlan, RunMetadata};
 use whipsim::recording::{
-    install_interrupt_handler, schema, ProgressObserver, Recorder, RecordingError, RecordingLevel,
-    RecordingSettings, RunDirectory, StepRange,
+    install_interrupt_handler, schema, Channel, ChannelPlan, ProgressObserver, Recorder,
+    RecordingError, RecordingLevel, RecordingSettings, RunDirectory, StepRange,
 };
 use whipsim::solver::{
     IterationEvent, NewtonSettings, Observer, ObserverError, Observers, StepEvent,
@@ -49,6 +49,8 @@ struct CapturedStep {
     forces: Vec<Vec<Vec<f64>>>,
     kinetic: f64,
     dissipated: f64,
+    /// Dissipated by `hull_damping/viscous`, J.
+    viscous: f64,
 }
 
 impl Capture {
@@ -62,6 +64,12 @@ impl Capture {
             forces: e.system.component_forces().to_vec(),
             kinetic: e.energy.kinetic_j,
             dissipated: e.energy.dissipated_j,
+            viscous: e
+                .energy
+                .components
+                .iter()
+                .find(|c| c.name == "hull_damping/viscous")
+                .map_or(f64::NAN, |c| c.dissipated_j),
         });
     }
 }
@@ -92,10 +100,16 @@ impl Observer for Capture {
     }
 }
 
+/// A recording read back with the `mcap` crate's reader and decoded by the plan stored in
+/// its channels.
 struct Messages {
-    by_topic: BTreeMap<String, Vec<(u32, u64, Vec<u8>)>>,
+    /// Per topic: (sequence, log time, flat values).
+    by_topic: BTreeMap<String, Vec<(u32, u64, Vec<f64>)>>,
+    channels: BTreeMap<String, Channel>,
+    plan: ChannelPlan,
     counts: BTreeMap<String, u64>,
     summary: mcap::Summary,
+    end: Vec<String>,
 }
 
 fn read_mcap(path: &Path) -> Messages {
@@ -103,14 +117,24 @@ fn read_mcap(path: &Path) -> Messages {
     let summary = mcap::Summary::read(&bytes)
         .expect("summary readable")
         .expect("the file has a summary section");
-    let mut by_topic: BTreeMap<String, Vec<(u32, u64, Vec<u8>)>> = BTreeMap::new();
+    // a run refused at its start has no run metadata and no planned channel
+    let recorded = RunMetadata::from_records(&read_metadata(&bytes).unwrap())
+        .ok()
+        .map(|meta| RecordedPlan::read(&bytes, &meta).unwrap());
+    let mut by_topic: BTreeMap<String, Vec<(u32, u64, Vec<f64>)>> = BTreeMap::new();
+    let mut end = Vec::new();
     for m in mcap::MessageStream::new(&bytes).unwrap() {
         let m = m.expect("every message reads");
-        by_topic.entry(m.channel.topic.clone()).or_default().push((
-            m.sequence,
-            m.log_time,
-            m.data.into_owned(),
-        ));
+        if m.channel.topic == schema::RUN_END_TOPIC {
+            end.push(decode_string(&m.data).unwrap());
+            continue;
+        }
+        let recorded = recorded.as_ref().expect("run metadata before any message");
+        let (_, values) = recorded.decode(&m).unwrap().expect("a planned channel");
+        by_topic
+            .entry(m.channel.topic.clone())
+            .or_default()
+            .push((m.sequence, m.log_time, values));
     }
     let stats = summary.stats.clone().expect("statistics");
     let counts = stats
@@ -118,18 +142,60 @@ fn read_mcap(path: &Path) -> Messages {
         .iter()
         .map(|(id, n)| (summary.channels[id].topic.clone(), *n))
         .collect();
+    let plan = recorded.map_or(
+        ChannelPlan {
+            channels: Vec::new(),
+            nodes: 0,
+            dof_order: Vec::new(),
+        },
+        |r| r.plan,
+    );
+    let channels = plan
+        .channels
+        .iter()
+        .map(|c| (c.topic.clone(), c.clone()))
+        .collect();
     Messages {
         by_topic,
+        channels,
+        plan,
         counts,
         summary,
+        end,
     }
 }
 
+/// The offset of field `field` of part `part` (`""`: a top-level field) in a channel's flat
+/// messages.
+fn offset(channel: &Channel, part: &str, field: &str) -> usize {
+    let mut at = 0;
+    for p in &channel.message.parts {
+        for f in &p.fields {
+            let hit = if part.is_empty() {
+                p.nested.is_none() && f.name == field
+            } else {
+                p.name == part && f.name == field
+            };
+            if hit {
+                return at;
+            }
+            at += f.count();
+        }
+    }
+    panic!("{}: no field {part}.{field}", channel.topic)
+}
+
+/// A nodal vector (plan order) back on the global DOF numbering.
+fn global(plan: &ChannelPlan, values: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; plan.dof_order.len()];
+    for (k, &i) in plan.dof_order.iter().enumerate() {
+        out[i] = values[k];
+    }
+    out
+}
+
 fn last_record(m: &Messages) -> serde_json::Value {
-    let end = m.by_topic[schema::RUN_END_TOPIC]
-        .last()
-        .expect("a /run/end message");
-    serde_json::from_str(&decode_string(&end.2).unwrap()).unwrap()
+    serde_json::from_str(m.end.last().expect("a /run/end message")).unwrap()
 }
 
 /// The `.rrd` starts with the stream header and ends with the stream footer
@@ -219,26 +285,24 @@ fn round_trip_every_value_equals_the_solvers_own() {
     // topics and counts
     let per_step = steps as u64 + 1;
     for topic in [
-        "/state",
+        "/state/displacement",
+        "/state/velocity",
+        "/state/acceleration",
         "/forces/hull",
         "/forces/hull_damping",
         "/forces/bubble_load",
         "/forces/absorber",
         "/energy",
         "/bubble",
-        "/hull",
+        "/hull/modal",
         "/hull/section_loads",
         "/newton/step",
     ] {
         assert_eq!(m.counts.get(topic), Some(&per_step), "{topic}");
     }
-    assert!(
-        !m.counts.contains_key("/forces/bubble"),
-        "no forces, no topic"
-    );
     let iterations = capture.iterations.len() as u64;
     assert!(iterations >= 2 * steps as u64);
-    assert_eq!(m.counts["/newton"], iterations);
+    assert_eq!(m.counts["/newton/iteration"], iterations);
     assert_eq!(m.counts["/newton/residual"], iterations);
     assert_eq!(m.counts[schema::RUN_END_TOPIC], 1);
     let stats = m.summary.stats.clone().unwrap();
@@ -250,122 +314,137 @@ fn round_trip_every_value_equals_the_solvers_own() {
         .all(|c| c.compression == "zstd"));
     for (id, schema_) in &m.summary.schemas {
         assert_eq!(schema_.encoding, "ros2msg", "schema {id}");
+        assert!(
+            schema_.name.starts_with("whipsim_msgs/msg/") || schema_.name == "std_msgs/msg/String",
+            "{}",
+            schema_.name
+        );
     }
     for c in m.summary.channels.values() {
         assert_eq!(c.message_encoding, "cdr");
     }
+    // the schemas are self-describing: fixed-length arrays per DOF kind, units as comments,
+    // nested definitions after the separator
+    let schema_of = |topic: &str| {
+        let c = m
+            .summary
+            .channels
+            .values()
+            .find(|c| c.topic == topic)
+            .unwrap();
+        let s = c.schema.as_ref().unwrap();
+        String::from_utf8(s.data.to_vec()).unwrap()
+    };
+    let text = schema_of("/state/displacement");
+    assert!(text.contains("float64[3] w  # m\n"), "{text}");
+    assert!(text.contains("float64[3] theta_y  # rad\n"), "{text}");
+    assert!(text.contains("float64[1] devices"), "{text}");
+    let text = schema_of("/forces/hull");
+    assert!(text.contains("whipsim_msgs/NodalForce elastic\n"), "{text}");
+    assert!(
+        text.contains("MSG: whipsim_msgs/NodalForce\nfloat64[3] u  # N\n"),
+        "{text}"
+    );
 
     // state: bit-identical x, v, a; log time = simulation time; sequence = step
-    let state = &m.by_topic["/state"];
-    for (message, expected) in state.iter().zip(&capture.steps) {
-        let js = JointState::decode(&message.2).unwrap();
-        assert_eq!(message.0 as usize, expected.step);
-        assert_eq!(message.1, (expected.time * 1e9).round() as u64);
-        assert_eq!(js.stamp.as_nanos(), message.1);
-        assert_eq!(js.name, dof_names);
-        assert_eq!(js.position, expected.x);
-        assert_eq!(js.velocity, expected.v);
-        assert_eq!(js.effort, expected.a);
+    for (topic, pick) in [
+        ("/state/displacement", 0),
+        ("/state/velocity", 1),
+        ("/state/acceleration", 2),
+    ] {
+        for (message, expected) in m.by_topic[topic].iter().zip(&capture.steps) {
+            assert_eq!(message.0 as usize, expected.step);
+            assert_eq!(message.1, (expected.time * 1e9).round() as u64);
+            let want = [&expected.x, &expected.v, &expected.a][pick];
+            assert_eq!(&global(&m.plan, &message.2), want, "{topic}");
+        }
     }
-    // forces: every listed (component, DOF) equals the solver's, every unlisted one is zero
+    // forces: every component of every model, bit-identical, at fixed length
     for (model_index, model) in system.models().iter().enumerate() {
-        let Some(messages) = m.by_topic.get(&format!("/forces/{}", model.name)) else {
+        let topic = format!("/forces/{}", model.name);
+        let Some(messages) = m.by_topic.get(&topic) else {
             assert!(model.components.is_empty());
             continue;
         };
-        let mut previous_names: Vec<String> = Vec::new();
         for (message, expected) in messages.iter().zip(&capture.steps) {
-            let js = JointState::decode(&message.2).unwrap();
-            assert!(
-                js.name.starts_with(&previous_names),
-                "the name list only grows"
-            );
-            previous_names = js.name.clone();
-            let mut rebuilt = vec![vec![0.0; n]; model.components.len()];
-            for (name, &f) in js.name.iter().zip(&js.effort) {
-                let (component, dof) = name.split_once('/').unwrap();
-                let c = model
-                    .components
-                    .iter()
-                    .position(|s| s.name == component)
-                    .unwrap();
-                let d = dof_names.iter().position(|s| s == dof).unwrap();
-                rebuilt[c][d] = f;
+            assert_eq!(message.2.len(), model.components.len() * n);
+            for (c, component) in message.2.chunks(n).enumerate() {
+                assert_eq!(
+                    global(&m.plan, component),
+                    expected.forces[model_index][c],
+                    "{} step {}",
+                    model.name,
+                    expected.step
+                );
             }
-            assert_eq!(
-                rebuilt, expected.forces[model_index],
-                "{} step {}",
-                model.name, expected.step
-            );
         }
-        assert!(
-            !previous_names.is_empty(),
-            "{} never recorded a force",
-            model.name
-        );
     }
-    // energy
+    // energy: one named field per term
+    let energy = &m.channels["/energy"];
+    let (kinetic, dissipated) = (
+        offset(energy, "", "kinetic_j"),
+        offset(energy, "", "dissipated_j"),
+    );
+    let viscous = offset(energy, "dissipated_by", "hull_damping_viscous");
     for (message, expected) in m.by_topic["/energy"].iter().zip(&capture.steps) {
-        let js = JointState::decode(&message.2).unwrap();
-        let get = |k: &str| js.position[js.name.iter().position(|s| s == k).unwrap()];
-        assert_eq!(get("kinetic_j"), expected.kinetic);
-        assert_eq!(get("dissipated_j"), expected.dissipated);
-        assert!(js
-            .name
-            .iter()
-            .any(|s| s == "dissipated_j/hull_damping/viscous"));
+        assert_eq!(message.2[kinetic], expected.kinetic);
+        assert_eq!(message.2[dissipated], expected.dissipated);
+        assert_eq!(message.2[viscous], expected.viscous);
     }
     // hull: modal coordinate q = (Mφ)·x and section loads from the context's function
     let mode = rig::two_node_mode(options.nodes, n);
     let loads = rig::section_loads(options.nodes);
-    for (message, expected) in m.by_topic["/hull"].iter().zip(&capture.steps) {
-        let js = JointState::decode(&message.2).unwrap();
-        assert_eq!(
-            js.name,
-            ["modal/two_node_vertical/q", "modal/two_node_vertical/q_dot"]
-        );
-        assert_eq!(js.position[0], mode.project(&expected.x));
-        assert_eq!(js.position[1], mode.project(&expected.v));
+    let modal = &m.channels["/hull/modal"];
+    let (q, q_dot) = (
+        offset(modal, "two_node_vertical", "q"),
+        offset(modal, "two_node_vertical", "q_dot"),
+    );
+    for (message, expected) in m.by_topic["/hull/modal"].iter().zip(&capture.steps) {
+        assert_eq!(message.2[q], mode.project(&expected.x));
+        assert_eq!(message.2[q_dot], mode.project(&expected.v));
     }
-    let stations = options.nodes - 1;
+    let sections = &m.channels["/hull/section_loads"];
+    let (shear, moment) = (
+        offset(sections, "", "vertical_shear_n"),
+        offset(sections, "", "vertical_moment_nm"),
+    );
     for (message, expected) in m.by_topic["/hull/section_loads"].iter().zip(&capture.steps) {
-        let array = Float64MultiArray::decode(&message.2).unwrap();
-        assert_eq!(array.dim[0].label, "quantity");
-        assert_eq!(array.dim[1].size as usize, stations);
         let l = loads(&expected.x);
-        // row 1 = vertical shear, row 4 = vertical moment
-        assert_eq!(array.data[stations + 1], l[1].vertical_shear_n);
-        assert_eq!(array.data[4 * stations], l[0].vertical_moment_nm);
+        assert_eq!(message.2[shear + 1], l[1].vertical_shear_n);
+        assert_eq!(message.2[moment], l[0].vertical_moment_nm);
     }
-    let section_channel = m
-        .summary
-        .channels
-        .values()
-        .find(|c| c.topic == "/hull/section_loads")
-        .unwrap();
-    assert!(section_channel.metadata["names"].contains("vertical_moment_nm/s00@x=5.00m"));
-    // bubble scalars
-    for (message, expected) in m.by_topic["/bubble"].iter().zip(&capture.steps).skip(1) {
-        let js = JointState::decode(&message.2).unwrap();
-        assert_eq!(js.name[0], "bubble_radius_m");
-        assert_eq!(js.position[0], rig::BubbleScalars::radius(expected.time));
+    assert!(sections.groups[0].labels[0] == "s00@x=5.00m");
+    // the bubble: typed fields, its centre and radius
+    let bubble = &m.channels["/bubble"];
+    let (radius, centre_z) = (
+        offset(bubble, "", "radius_m"),
+        offset(bubble, "", "centre_z_m"),
+    );
+    for (message, expected) in m.by_topic["/bubble"].iter().zip(&capture.steps) {
+        assert_eq!(message.2[radius], rig::RigBubble::radius(expected.time));
+        assert_eq!(message.2[centre_z], -20.0 + expected.time);
     }
     // Newton iterations: norms and residual vectors on the global iteration counter
-    for (message, captured) in m.by_topic["/newton"].iter().zip(&capture.iterations) {
-        let js = JointState::decode(&message.2).unwrap();
-        assert_eq!(js.name, schema::NEWTON_FIELDS);
+    let newton = &m.channels["/newton/iteration"];
+    let (step, residual_norm, increment_norm) = (
+        offset(newton, "", "step"),
+        offset(newton, "", "residual_norm_inf"),
+        offset(newton, "", "increment_norm_inf"),
+    );
+    for (message, captured) in m.by_topic["/newton/iteration"]
+        .iter()
+        .zip(&capture.iterations)
+    {
         assert_eq!(message.0 as u64, captured.1);
-        assert_eq!(js.position[0], captured.0 as f64);
-        assert_eq!(js.position[3], captured.2);
-        assert_eq!(js.position[5], captured.3);
+        assert_eq!(message.2[step], captured.0 as f64);
+        assert_eq!(message.2[residual_norm], captured.2);
+        assert_eq!(message.2[increment_norm], captured.3);
     }
     for (message, captured) in m.by_topic["/newton/residual"]
         .iter()
         .zip(&capture.iterations)
     {
-        let array = Float64MultiArray::decode(&message.2).unwrap();
-        assert_eq!(Some(array.data), captured.4);
-        assert_eq!(array.dim[0].size as usize, n);
+        assert_eq!(Some(global(&m.plan, &message.2)), captured.4);
     }
     // metadata and the final record
     let bytes = std::fs::read(dir.join("run.mcap")).unwrap();
@@ -409,14 +488,18 @@ fn a_diverging_run_leaves_complete_files_up_to_the_failure() {
         "{description}"
     );
     // the failed step's iterations are kept even at level summary
-    let newton = &m.by_topic["/newton"];
-    let failed: Vec<JointState> = newton
+    let channel = &m.channels["/newton/iteration"];
+    let (step, norm) = (
+        offset(channel, "", "step"),
+        offset(channel, "", "residual_norm_inf"),
+    );
+    let failed: Vec<&Vec<f64>> = m.by_topic["/newton/iteration"]
         .iter()
-        .map(|n| JointState::decode(&n.2).unwrap())
-        .filter(|js| js.position[0] == 13.0)
+        .map(|n| &n.2)
+        .filter(|v| v[step] == 13.0)
         .collect();
     assert!(!failed.is_empty());
-    assert!(failed.last().unwrap().position[3].is_infinite());
+    assert!(failed.last().unwrap()[norm].is_infinite());
     assert_rrd_complete(&dir.join("run.rrd"));
 
     // no Newton iteration allowed: the first step fails
@@ -436,7 +519,7 @@ fn a_diverging_run_leaves_complete_files_up_to_the_failure() {
     );
     assert_eq!(report.status, "failed");
     let m = read_mcap(&dir2.join("run.mcap"));
-    assert_eq!(m.counts["/state"], 1);
+    assert_eq!(m.counts["/state/displacement"], 1);
     let end = last_record(&m);
     assert!(end["description"]
         .as_str()
@@ -460,7 +543,7 @@ fn an_interrupted_run_says_so_and_keeps_every_step() {
     assert_eq!(report.status, "interrupted");
     assert_eq!(capture.steps.last().unwrap().step, 7);
     let m = read_mcap(&dir.join("run.mcap"));
-    assert_eq!(m.counts["/state"], 8);
+    assert_eq!(m.counts["/state/displacement"], 8);
     let end = last_record(&m);
     assert_eq!(end["status"], "interrupted");
     assert_eq!(end["steps"], 7);
@@ -492,7 +575,10 @@ fn a_panicking_run_still_closes_both_files() {
     assert!(result.is_err(), "the fault model panics");
     keep(&dir, "panic");
     let m = read_mcap(&mcap_path);
-    assert_eq!(m.counts["/state"], 5, "steps 0..=4 before the panic");
+    assert_eq!(
+        m.counts["/state/displacement"], 5,
+        "steps 0..=4 before the panic"
+    );
     let end = last_record(&m);
     assert_eq!(end["status"], "panicked");
     assert_eq!(end["steps"], 4);
@@ -510,7 +596,10 @@ fn decimation_and_trace_select_steps_and_residuals() {
     };
     let (dir, capture, _) = record("decimated", &options, settings, 23, None);
     let m = read_mcap(&dir.join("run.mcap"));
-    let steps: Vec<u32> = m.by_topic["/state"].iter().map(|s| s.0).collect();
+    let steps: Vec<u32> = m.by_topic["/state/displacement"]
+        .iter()
+        .map(|s| s.0)
+        .collect();
     assert_eq!(steps, vec![0, 5, 7, 8, 10, 15, 20, 23]);
     // residual vectors only for the traced steps, norms for every recorded step
     let traced = capture
@@ -525,13 +614,14 @@ fn decimation_and_trace_select_steps_and_residuals() {
         .iter()
         .filter(|i| recorded_steps.contains(&i.0))
         .count() as u64;
-    assert_eq!(m.counts["/newton"], norms);
+    assert_eq!(m.counts["/newton/iteration"], norms);
     // the last step, added at the end, carries its own iteration count
-    let last = JointState::decode(&m.by_topic["/newton/step"].last().unwrap().2).unwrap();
+    let last = &m.by_topic["/newton/step"].last().unwrap().2;
     let expected = capture.iterations.iter().filter(|i| i.0 == 23).count() - 1;
-    assert_eq!(last.position, vec![expected as f64]);
+    assert_eq!(last, &vec![expected as f64]);
 
-    // level summary: no per-DOF topics
+    // level summary: no per-DOF topics, and no channel without a message
+
     let (dir2, _, _) = record(
         "summary",
         &options,
@@ -540,10 +630,13 @@ fn decimation_and_trace_select_steps_and_residuals() {
         None,
     );
     let m = read_mcap(&dir2.join("run.mcap"));
-    assert!(!m.counts.contains_key("/state"));
+    assert!(!m.counts.keys().any(|t| t.starts_with("/state")));
     assert!(!m.counts.keys().any(|t| t.starts_with("/forces/")));
+    assert!(!m.counts.contains_key("/newton/iteration"));
+    assert_eq!(m.summary.channels.len(), m.counts.len());
+    assert!(m.counts.values().all(|&c| c > 0));
     assert_eq!(m.counts["/energy"], 11);
-    assert_eq!(m.counts["/hull"], 11);
+    assert_eq!(m.counts["/hull/modal"], 11);
     assert_eq!(m.counts["/hull/section_loads"], 11);
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_dir_all(&dir2);

@@ -1,9 +1,10 @@
 //! A small hull-like test rig for the recording tests and benchmark: `nodes` nodes of 6 DOF
 //! joined by springs (a chain per DOF kind), a diagonal mass, viscous damping, a distributed
-//! half-sine load on the vertical DOF, an absorber with its own DOF and a bubble-like scalar
-//! model. Optional faults: a NaN force after a time, a panic after a time.
+//! half-sine load on the vertical DOF, an absorber with its own DOF and a bubble source
+//! (no force). Optional faults: a NaN force after a time, a panic after a time.
 #![allow(dead_code)]
 
+use whipsim::diagnostics::{BubbleSample, BubbleSource};
 use whipsim::dof::{hull_dof, NodeDof, SparsityPattern, DOFS_PER_NODE};
 use whipsim::force::{
     ComponentSpec, DofBinding, EnergyRole, ForceModel, Kinematics, ModelError, TangentFactors,
@@ -236,54 +237,26 @@ impl ForceModel for Absorber {
     }
 }
 
-/// Bubble-like scalars (no force): radius and centre follow the committed time.
-#[derive(Default)]
-pub struct BubbleScalars {
-    time: f64,
-}
+/// A bubble (no force): radius and centre follow the time.
+pub struct RigBubble;
 
-impl BubbleScalars {
+impl RigBubble {
     pub fn radius(t: f64) -> f64 {
         1.0 + 0.5 * (20.0 * t).sin()
     }
 }
 
-impl ForceModel for BubbleScalars {
-    fn name(&self) -> &str {
-        "bubble"
-    }
-    fn declare_sparsity(&self, _p: &mut SparsityPattern) {}
-    fn components(&self) -> Vec<ComponentSpec> {
-        Vec::new()
-    }
-    fn evaluate(&mut self, _s: &Kinematics, _out: &mut [Vec<f64>]) -> Result<(), ModelError> {
-        Ok(())
-    }
-    fn add_tangent(
-        &mut self,
-        _s: &Kinematics,
-        _f: TangentFactors,
-        _t: &mut dyn TangentSink,
-    ) -> Result<(), ModelError> {
-        Ok(())
-    }
-    fn commit(&mut self, s: &Kinematics) {
-        self.time = s.time;
-    }
-    fn scalar_names(&self) -> Vec<String> {
-        [
-            "bubble_radius_m",
-            "bubble_center_x_m",
-            "bubble_center_y_m",
-            "bubble_center_z_m",
-            "pulse",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect()
-    }
-    fn scalar_values(&self, out: &mut Vec<f64>) {
-        out.extend([Self::radius(self.time), 5.0, 0.0, -20.0 + self.time, 1.0]);
+impl BubbleSource for RigBubble {
+    fn bubble_sample(&self, t: f64) -> BubbleSample {
+        BubbleSample {
+            active: true,
+            centre_m: [5.0, 0.0, -20.0 + t],
+            radius_m: Self::radius(t),
+            radius_rate_m_s: 10.0 * (20.0 * t).cos(),
+            migration_velocity_m_s: 1.0,
+            gas_pressure_pa: 1.0e5,
+            pulse: 1,
+        }
     }
 }
 
@@ -382,7 +355,7 @@ pub fn system(o: &RigOptions) -> System {
             10.0,
             2.0e5,
         )))
-        .add(Box::new(BubbleScalars::default()));
+        .with_bubble(std::sync::Arc::new(RigBubble));
     if let Some(after_s) = o.fault_after_s {
         b = b.add(Box::new(Fault {
             after_s,
@@ -441,6 +414,7 @@ pub fn two_node_mode(nodes: usize, dimension: usize) -> ModalCoordinate {
     let mass_times_shape = shape.iter().map(|p| MASS * p).collect();
     ModalCoordinate {
         name: "two_node_vertical".into(),
+        frequency_hz: 0.0,
         shape,
         mass_times_shape,
     }
