@@ -1,0 +1,245 @@
+//! A real bubble case (the main job's `all` case of `studies/bubble_pulse.toml`, shortened)
+//! recorded at level `steps`: every promised channel is in the MCAP file (read with the `mcap`
+//! crate, decoded by the plan stored in the file) and in the `.rrd` file, the bubble's 3-D
+//! geometry included.
+//!
+//! With `WHIPSIM_RERUN=<rerun executable>` (or `rerun` on PATH, from `pip install
+//! rerun-sdk==0.36.3`) the `.rrd` is also checked with `rerun rrd verify` and its entities
+//! listed with `rerun rrd print`; with `WHIPSIM_PYTHON=<python with mcap-ros2-support>` the
+//! MCAP fields are read by name with the official Python reader.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+use whipsim::recording::replay::{read_metadata, RecordedPlan, RunMetadata};
+use whipsim::recording::{schema, RecordingLevel, RecordingSettings};
+use whipsim::study::{run_case, RunOptions, StudyFile};
+
+const STEPS: usize = 80;
+
+fn record_bubble_case(root: &Path) -> PathBuf {
+    let mut file =
+        StudyFile::from_toml(include_str!("../studies/bubble_pulse.toml"), "bubble_pulse")
+            .expect("the shipped study parses");
+    let solver = file
+        .base
+        .get_mut("solver")
+        .and_then(|s| s.as_table_mut())
+        .expect("[base.solver]");
+    let dt = solver["dt_s"].as_float().expect("dt_s");
+    solver.insert("duration_s".into(), toml::Value::Float(dt * STEPS as f64));
+    let case = file
+        .cases()
+        .expect("cases resolve")
+        .into_iter()
+        .find(|c| c.name == "all")
+        .expect("case all");
+    let options = RunOptions {
+        recording: Some(RecordingSettings::with_level(RecordingLevel::Steps)),
+        root: root.to_path_buf(),
+        jobs: 1,
+        progress: false,
+        plots: false,
+        only: Vec::new(),
+    };
+    let stop = Arc::new(AtomicBool::new(false));
+    let outcome = run_case(
+        "bubble_pulse",
+        "run-0001",
+        &file.study,
+        &case,
+        &options,
+        stop,
+    )
+    .expect("the case runs");
+    assert_eq!(outcome.summary.status, "completed");
+    assert_eq!(outcome.summary.steps, STEPS);
+    // the study's reductions read the plan's values: one bubble radius per step
+    assert_eq!(outcome.histories.bubble_radius_m.len(), STEPS + 1);
+    assert_eq!(outcome.histories.time_s.len(), STEPS + 1);
+    root.join("bubble_pulse").join("run-0001").join("all")
+}
+
+/// The topics a recording of the main job promises at level `steps`.
+const PROMISED: [&str; 14] = [
+    "/state/displacement",
+    "/state/velocity",
+    "/state/acceleration",
+    "/forces/hull",
+    "/forces/modal_damping",
+    "/forces/hydro",
+    "/energy",
+    "/bubble",
+    "/diagnostics/hydro",
+    "/hull/modal",
+    "/hull/section_loads",
+    "/newton/step",
+    "/newton/iteration",
+    schema::RUN_END_TOPIC,
+];
+
+/// The entities the `.rrd` must hold (3-D geometry and one of each plotted group).
+const ENTITIES: [&str; 14] = [
+    "/bubble/sphere",
+    "/bubble/radius_m",
+    "/bubble/centre",
+    "/hull/deformed",
+    "/hull/loads",
+    "/hull/undeformed",
+    "/state/displacement/w",
+    "/forces/hydro/drag/w",
+    "/energy/totals",
+    "/energy/dissipated",
+    "/diagnostics/hydro/keulegan_carpenter_max",
+    "/hull/modal/vertical_2node/q",
+    "/hull/section/vertical_moment_nm",
+    "/newton/residual_norm",
+];
+
+fn rerun_cli() -> Option<PathBuf> {
+    if let Ok(p) = std::env::var("WHIPSIM_RERUN") {
+        return Some(PathBuf::from(p));
+    }
+    Command::new("rerun")
+        .arg("--version")
+        .output()
+        .ok()
+        .filter(|o| o.status.success() && String::from_utf8_lossy(&o.stdout).contains("0.36.3"))
+        .map(|_| PathBuf::from("rerun"))
+}
+
+#[test]
+fn a_real_bubble_case_records_every_promised_channel_in_both_files() {
+    let root =
+        std::env::temp_dir().join(format!("whipsim-recording-bubble-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let dir = record_bubble_case(&root);
+
+    // MCAP: the standard reader opens it (summary, statistics) and every promised topic has
+    // one message per step (iterations: at least one per step)
+    let bytes = std::fs::read(dir.join("run.mcap")).expect("run.mcap");
+    let summary = mcap::Summary::read(&bytes)
+        .expect("summary readable")
+        .expect("a summary");
+    let counts: BTreeMap<String, u64> = summary
+        .stats
+        .as_ref()
+        .expect("statistics")
+        .channel_message_counts
+        .iter()
+        .map(|(id, n)| (summary.channels[id].topic.clone(), *n))
+        .collect();
+    let topics: Vec<&str> = counts.keys().map(String::as_str).collect();
+    let mut promised = PROMISED.to_vec();
+    promised.sort();
+    assert_eq!(
+        topics, promised,
+        "exactly the promised channels, none empty"
+    );
+    for topic in PROMISED {
+        let expected = match topic {
+            "/newton/iteration" => counts[topic].max(STEPS as u64 + 1),
+            t if t == schema::RUN_END_TOPIC => 1,
+            _ => STEPS as u64 + 1,
+        };
+        assert_eq!(counts[topic], expected, "{topic}");
+    }
+    // decoded by the plan the file carries: the bubble at the charge, growing, its centre
+    // rising from the charge depth
+    let meta = RunMetadata::from_records(&read_metadata(&bytes).unwrap()).unwrap();
+    let recorded = RecordedPlan::read(&bytes, &meta).unwrap();
+    let mut radii = Vec::new();
+    let mut centres = Vec::new();
+    for message in mcap::MessageStream::new(&bytes).unwrap() {
+        let message = message.unwrap();
+        if message.channel.topic != "/bubble" {
+            continue;
+        }
+        let (_, v) = recorded.decode(&message).unwrap().unwrap();
+        // the history is integrated to the end of the run: at its very end it no longer acts
+        if v[8] == 1.0 {
+            centres.push([v[0], v[1], v[2]]);
+            radii.push(v[3]);
+        }
+    }
+    assert!(radii.len() >= STEPS, "active at every step but the last");
+    assert!(radii.windows(2).all(|w| w[1] > w[0]), "growing early on");
+    for c in &centres {
+        assert_eq!([c[0], c[1]], [35.0, 0.0], "below amidships");
+        assert!(
+            (-75.5..=-74.0).contains(&c[2]),
+            "near the charge depth: {}",
+            c[2]
+        );
+    }
+
+    // .rrd: complete (footer), and with the official CLI: verified and holding every entity
+    let rrd = std::fs::read(dir.join("run.rrd")).expect("run.rrd");
+    assert_eq!(&rrd[..4], b"RRF2");
+    assert_eq!(&rrd[rrd.len() - 12..rrd.len() - 4], b"RRF2FOOT");
+    match rerun_cli() {
+        Some(cli) => {
+            let verify = Command::new(&cli)
+                .args(["rrd", "verify"])
+                .arg(dir.join("run.rrd"))
+                .output()
+                .expect("rerun runs");
+            assert!(
+                verify.status.success(),
+                "rerun rrd verify: {}",
+                String::from_utf8_lossy(&verify.stderr)
+            );
+            let print = Command::new(&cli)
+                .args(["rrd", "print"])
+                .arg(dir.join("run.rrd"))
+                .output()
+                .expect("rerun runs");
+            let listing = String::from_utf8_lossy(&print.stdout);
+            for entity in ENTITIES {
+                assert!(
+                    listing.contains(&format!("{entity} "))
+                        || listing.contains(&format!("{entity}\n")),
+                    "{entity} missing from the .rrd"
+                );
+            }
+        }
+        None => eprintln!(
+            "note: no rerun 0.36.3 CLI (set WHIPSIM_RERUN): the .rrd entities were not listed"
+        ),
+    }
+    // the official Python reader addresses the fields by name
+    if let Ok(python) = std::env::var("WHIPSIM_PYTHON") {
+        let script = r#"
+import sys
+from mcap.reader import make_reader
+from mcap_ros2.decoder import DecoderFactory
+seen = {}
+with open(sys.argv[1], "rb") as f:
+    for _, channel, _, m in make_reader(f, decoder_factories=[DecoderFactory()]).iter_decoded_messages():
+        seen.setdefault(channel.topic, m)
+b = seen["/bubble"]
+assert b.radius_m > 0 and abs(b.centre_x_m - 35.0) < 1e-12 and b.active
+assert len(seen["/state/displacement"].w) == 20
+assert seen["/forces/hydro"].drag.w is not None
+assert seen["/energy"].dissipated_by.hydro_drag >= 0.0
+assert seen["/hull/modal"].vertical_2node.q == 0.0
+print("ok", len(seen))
+"#;
+        let out = Command::new(python)
+            .arg("-c")
+            .arg(script)
+            .arg(dir.join("run.mcap"))
+            .output()
+            .expect("python runs");
+        assert!(
+            out.status.success(),
+            "python mcap_ros2: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    } else {
+        eprintln!("note: WHIPSIM_PYTHON not set: the Python mcap_ros2 reader was not run");
+    }
+    let _ = std::fs::remove_dir_all(&root);
+}
