@@ -24,16 +24,10 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Runs a time-domain simulation from a config file (default: the embedded default job).
-    Run {
-        /// Run config (TOML) — or a study file (with a `[study]` table: every case is run, as
-        /// by a study binary). Without it, the first case of the embedded default study.
-        #[arg(long, short)]
-        config: Option<PathBuf>,
-        /// Print the run summary as JSON instead of a table.
-        #[arg(long)]
-        json: bool,
-    },
+    /// Runs any whipsim file, recorded: a run config (as a one-case study), a study (every
+    /// case), the damping budget or a measured comparison — with the options every study
+    /// binary has. Without `--config`, the main job (the embedded bubble-pulse study).
+    Run(whipsim::study::StudyArgs),
     /// Prints the natural frequencies and mode kinds of a hull (dry, and wet when a
     /// hydrodynamic model is configured).
     Modes {
@@ -75,7 +69,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Rebuilds a Rerun recording (.rrd) from an archived MCAP run.
+    /// Rebuilds a Rerun recording (.rrd) from an archived MCAP run: the Rerun path for an
+    /// archive (Rerun's own MCAP import shows whipsim's messages as struct columns, not plots).
     Replay {
         /// The MCAP file (`recordings/<study>/<run-id>/<case>/run.mcap`).
         mcap: PathBuf,
@@ -94,9 +89,10 @@ enum Command {
         #[arg(long, default_value = "compare.rrd")]
         rrd: PathBuf,
     },
-    /// Prints the resolved config (every default filled in) of a file or of the default job.
+    /// Prints the resolved config (every default filled in) of a run config, or of every case
+    /// of a study file (default: the embedded main job's cases).
     Config {
-        /// Run config (TOML).
+        /// Run config or study file (TOML).
         #[arg(long, short)]
         config: Option<PathBuf>,
     },
@@ -202,67 +198,14 @@ fn modes(config: &Option<PathBuf>, json: bool, count: Option<usize>) -> Result<(
     Ok(())
 }
 
-fn run(config: &Option<PathBuf>, json: bool) -> Result<()> {
-    if let Some(path) = config {
-        let text = std::fs::read_to_string(path)
-            .with_context(|| format!("cannot read {}", path.display()))?;
-        if is_study(&text) {
-            let mut args = whipsim::study::StudyArgs::parse_from(["whipsim"]);
-            args.json = json;
-            return whipsim::study::cli::run_from_args(&args, &text, &path.display().to_string());
-        }
-    }
-    let cfg = load(config)?;
-    let steps = cfg.solver.steps();
-    let scenario = Scenario::build(cfg).context("setting the run up")?;
-    for note in scenario.system.notes() {
-        eprintln!("note: {note}");
-    }
-    let (mut analysis, _hull, _modes, _cfg) = scenario.into_analysis()?;
-    let report = analysis.run(steps, &mut whipsim::solver::NoObserver);
-    if json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
-    } else {
-        println!("{}", report.message);
-        println!(
-            "steps {}  Newton solves {}  factorizations {}  wall {:.3} s  ({})",
-            report.steps,
-            report.counters.iterations,
-            report.counters.factorizations,
-            report.wall_time_s,
-            report.linear_solver
-        );
-        let e = &report.energy;
-        println!(
-            "energy: initial {:.4e} J  kinetic {:.4e} J  potential {:.4e} J  input {:.4e} J  dissipated {:.4e} J  balance error {:.2e} (relative)",
-            e.initial_mechanical_j, e.kinetic_j, e.potential_j, e.work_input_j, e.dissipated_j, e.balance_error_relative
-        );
-        for c in e
-            .components
-            .iter()
-            .filter(|c| c.dissipated_j.abs() > 0.0 || c.input_j != 0.0)
-        {
-            println!(
-                "  {:<32} dissipated {:>12.4e} J  input {:>12.4e} J",
-                c.name, c.dissipated_j, c.input_j
-            );
-        }
-    }
-    if report.status != "completed" {
-        anyhow::bail!("run ended: {}", report.message);
-    }
-    Ok(())
-}
-
 fn main() -> Result<()> {
     let cli = Cli::parse();
     match cli.command {
         None => {
             // the main job: the bubble-pulse study on the embedded default submarine
-            let args = whipsim::study::StudyArgs::parse_from(["whipsim"]);
-            whipsim::study::cli::run_from_args(&args, DEFAULT_STUDY, "studies/bubble_pulse.toml")
+            whipsim::study::run_args(&whipsim::study::StudyArgs::defaults(), "bubble_pulse")
         }
-        Some(Command::Run { config, json }) => run(&config, json),
+        Some(Command::Run(args)) => whipsim::study::run_args(&args, "bubble_pulse"),
         Some(Command::Modes {
             config,
             json,
@@ -306,8 +249,18 @@ fn main() -> Result<()> {
             Ok(())
         }
         Some(Command::Config { config }) => {
-            let cfg = load(&config)?;
-            print!("{}", cfg.to_toml());
+            let (text, name) = match &config {
+                Some(path) => (
+                    std::fs::read_to_string(path)
+                        .with_context(|| format!("cannot read {}", path.display()))?,
+                    path.display().to_string(),
+                ),
+                None => (DEFAULT_STUDY.to_string(), "<embedded default>".to_string()),
+            };
+            print!(
+                "{}",
+                whipsim::study::driver::resolved_configs(&text, &name)?
+            );
             Ok(())
         }
     }

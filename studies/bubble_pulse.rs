@@ -3,8 +3,5 @@
 //! `--help` lists the options (`--record`, `--case`, `--jobs`, `--config`, …).
 
 fn main() -> anyhow::Result<()> {
-    whipsim::study::study_main(
-        include_str!("bubble_pulse.toml"),
-        "studies/bubble_pulse.toml",
-    )
+    whipsim::study::study_main("bubble_pulse")
 }

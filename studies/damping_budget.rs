@@ -3,14 +3,5 @@
 //! bending moment amidships. `--help` lists the options.
 
 fn main() -> anyhow::Result<()> {
-    whipsim::study::budget_main(
-        include_str!("damping_budget.toml"),
-        &[
-            ("dry_whipping", include_str!("dry_whipping.toml")),
-            ("wet_whipping", include_str!("wet_whipping.toml")),
-            ("bubble_pulse", include_str!("bubble_pulse.toml")),
-            ("internal_absorber", include_str!("internal_absorber.toml")),
-            ("sloshing", include_str!("sloshing.toml")),
-        ],
-    )
+    whipsim::study::study_main("damping_budget")
 }

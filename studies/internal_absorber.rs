@@ -3,8 +3,5 @@
 //! `--help` lists the options (`--record`, `--case`, `--jobs`, `--config`, …).
 
 fn main() -> anyhow::Result<()> {
-    whipsim::study::study_main(
-        include_str!("internal_absorber.toml"),
-        "studies/internal_absorber.toml",
-    )
+    whipsim::study::study_main("internal_absorber")
 }

@@ -4,9 +4,5 @@
 //! figures and a `.rrd` overlay. `--help` lists the options; `--measured FILE` reads your own.
 
 fn main() -> anyhow::Result<()> {
-    whipsim::study::comparison_main(
-        include_str!("measured_comparison.toml"),
-        &[("bubble_pulse", include_str!("bubble_pulse.toml"))],
-        include_str!("data/synthetic_gauges.csv"),
-    )
+    whipsim::study::study_main("measured_comparison")
 }

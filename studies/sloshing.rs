@@ -3,5 +3,5 @@
 //! `--help` lists the options (`--record`, `--case`, `--jobs`, `--config`, …).
 
 fn main() -> anyhow::Result<()> {
-    whipsim::study::study_main(include_str!("sloshing.toml"), "studies/sloshing.toml")
+    whipsim::study::study_main("sloshing")
 }

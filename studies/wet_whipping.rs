@@ -3,8 +3,5 @@
 //! `--help` lists the options (`--record`, `--case`, `--jobs`, `--config`, …).
 
 fn main() -> anyhow::Result<()> {
-    whipsim::study::study_main(
-        include_str!("wet_whipping.toml"),
-        "studies/wet_whipping.toml",
-    )
+    whipsim::study::study_main("wet_whipping")
 }

@@ -1,97 +1,40 @@
-//! The command line every study binary shares, the printed table and the study summary.
+//! The command line every study binary and `whipsim run` share, the printed table and the
+//! study summary.
 
 use super::config::StudyFile;
+use super::driver::{run_file, RecordChoice, RunArgs};
+use super::embedded::EMBEDDED;
 use super::runner::{run_study, study_dir, write_json, CaseOutcome, RunOptions};
-use crate::recording::{RecordingLevel, RecordingSettings, StepRange};
 use clap::Parser;
 use std::collections::BTreeSet;
 use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
-/// Options of a study binary.
+/// Options of a study binary and of `whipsim run`.
 #[derive(Parser, Debug, Clone)]
 #[command(
     version,
     about = "Runs a whipsim study: every case, recorded, with its energy and damping table."
 )]
 pub struct StudyArgs {
-    /// Study file (TOML) to run instead of the study's embedded one.
+    /// The file to run (TOML): a study, a plain run config (run as a one-case study), the
+    /// damping budget or a measured comparison. Default: the binary's embedded study.
     #[arg(long, short)]
     pub config: Option<PathBuf>,
-    /// Recording level: `full` (every iteration's residual vector too), `steps`, `summary`,
-    /// or `none` (no .rrd/.mcap, only the summary and plots). Default `steps` for a study,
-    /// `summary` for the damping budget.
-    #[arg(long)]
-    pub record: Option<String>,
-    /// Record every N-th step.
-    #[arg(long, default_value_t = 1)]
-    pub every: usize,
-    /// Full Newton iteration traces for steps A..B only (e.g. `100..120`).
-    #[arg(long)]
-    pub trace_steps: Option<String>,
-    /// Root folder of the recordings.
-    #[arg(long, default_value = "recordings")]
-    pub out: PathBuf,
-    /// Cases run at once (default: the machine's cores).
-    #[arg(long)]
-    pub jobs: Option<usize>,
-    /// Run only this case (repeatable).
-    #[arg(long = "case")]
-    pub cases: Vec<String>,
-    /// Skip the static plots.
-    #[arg(long)]
-    pub no_plots: bool,
-    /// Print the study summary as JSON instead of the table.
-    #[arg(long)]
-    pub json: bool,
-    /// Also stream live to a Rerun viewer at this gRPC URL (give `default` for
-    /// rerun+http://127.0.0.1:9876/proxy), beside the .rrd files.
-    #[arg(long)]
-    pub connect: Option<String>,
-    /// Also spawn a Rerun viewer (`rerun` on PATH, e.g. from `pip install rerun-sdk==0.36.3`)
-    /// and stream to it live.
-    #[arg(long)]
-    pub spawn: bool,
-    /// measured_comparison only: the measured gauge CSV (default: the file named in its TOML).
+    /// The shared run options.
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// Measured comparison only: the measured gauge CSV (default: the file named in its TOML).
     #[arg(long)]
     pub measured: Option<PathBuf>,
 }
 
-fn recording_settings(
-    args: &StudyArgs,
-    default_level: &str,
-) -> anyhow::Result<Option<RecordingSettings>> {
-    let level = match args.record.as_deref().unwrap_or(default_level) {
-        "none" => return Ok(None),
-        "full" => RecordingLevel::Full,
-        "steps" => RecordingLevel::Steps,
-        "summary" => RecordingLevel::Summary,
-        other => anyhow::bail!("--record `{other}`: use full, steps, summary or none"),
-    };
-    let mut settings = RecordingSettings::with_level(level);
-    if args.every == 0 {
-        anyhow::bail!("--every 0: record at least every step (1) or every N-th");
+impl StudyArgs {
+    /// The default options (the main job as `whipsim` runs it).
+    pub fn defaults() -> Self {
+        Self::parse_from(["whipsim"])
     }
-    settings.every = args.every;
-    settings.connect = args.connect.as_ref().map(|u| {
-        if u == "default" {
-            String::new()
-        } else {
-            u.clone()
-        }
-    });
-    settings.spawn = args.spawn;
-    if let Some(range) = &args.trace_steps {
-        let parsed: StepRange = range
-            .parse()
-            .map_err(|e| anyhow::anyhow!("--trace-steps `{range}`: {e}"))?;
-        settings.trace = Some(parsed);
-    }
-    settings
-        .validate()
-        .map_err(|e| anyhow::anyhow!("recording settings: {e}"))?;
-    Ok(Some(settings))
 }
 
 /// Mechanisms worth a column: dissipating at least 0.05 % of the input in some case.
@@ -204,30 +147,45 @@ pub fn table_json(outcomes: &[&CaseOutcome]) -> serde_json::Value {
     )
 }
 
-/// Entry point of a study binary: `embedded` is the study file compiled in.
-pub fn study_main(embedded: &str, source_name: &str) -> anyhow::Result<()> {
+/// Entry point of a study binary: runs `--config FILE`, else the embedded study `name`.
+pub fn study_main(name: &str) -> anyhow::Result<()> {
     let args = StudyArgs::parse();
-    run_from_args(&args, embedded, source_name)
+    run_args(&args, name)
 }
 
-/// Runs a study from parsed arguments.
-pub fn run_from_args(args: &StudyArgs, embedded: &str, source_name: &str) -> anyhow::Result<()> {
-    let file = match &args.config {
+/// Runs `args.config`, else the embedded study `name`.
+pub fn run_args(args: &StudyArgs, name: &str) -> anyhow::Result<()> {
+    match &args.config {
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
-            StudyFile::from_toml(&text, &path.display().to_string())?
+            run_file(
+                args,
+                &text,
+                &path.display().to_string(),
+                Some(path),
+                &EMBEDDED,
+            )
         }
-        None => StudyFile::from_toml(embedded, source_name)?,
-    };
+        None => {
+            let (text, source) = EMBEDDED.study(name, None)?;
+            run_file(args, &text, &source, None, &EMBEDDED)
+        }
+    }
+}
+
+/// Runs every case of a study and prints its table; writes the study's `summary.json` and
+/// figures.
+pub fn run_study_file(args: &StudyArgs, file: &StudyFile) -> anyhow::Result<()> {
+    let run = &args.run;
     let mut options = RunOptions {
-        recording: recording_settings(args, "steps")?,
-        root: args.out.clone(),
-        plots: !args.no_plots,
-        only: args.cases.clone(),
+        recording: run.recording(RecordChoice::Steps)?,
+        root: run.out.clone(),
+        plots: !run.no_plots,
+        only: run.cases.clone(),
         ..RunOptions::default()
     };
-    if let Some(j) = args.jobs {
+    if let Some(j) = run.jobs {
         options.jobs = j.max(1);
     }
     let stop = Arc::new(AtomicBool::new(false));
@@ -237,7 +195,7 @@ pub fn run_from_args(args: &StudyArgs, embedded: &str, source_name: &str) -> any
         file.study.name,
         file.study.description.lines().next().unwrap_or("")
     );
-    let (run_id, outcomes) = run_study(&file, &options, stop)?;
+    let (run_id, outcomes) = run_study(file, &options, stop)?;
     let ok: Vec<&CaseOutcome> = outcomes.iter().filter_map(|o| o.as_ref().ok()).collect();
     let errors: Vec<&String> = outcomes.iter().filter_map(|o| o.as_ref().err()).collect();
     let dir = study_dir(&options, &file.study.name, &run_id);
@@ -255,11 +213,18 @@ pub fn run_from_args(args: &StudyArgs, embedded: &str, source_name: &str) -> any
             eprintln!("warning: plots not written: {e}");
         }
     }
-    if args.json {
+    if run.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
     } else {
         println!("{}", table(&ok));
         for o in &ok {
+            println!(
+                "  {:<24} {} — {} Newton solves, {:.2} s",
+                o.summary.name,
+                o.summary.message,
+                o.summary.newton_iterations,
+                o.summary.wall_time_s
+            );
             for id in &o.summary.identification {
                 if let (Some(a), Some(b)) = (id.window_start_s, id.window_end_s) {
                     println!(
@@ -275,6 +240,12 @@ pub fn run_from_args(args: &StudyArgs, embedded: &str, source_name: &str) -> any
                         id.peaks_used.unwrap_or(0)
                     );
                 }
+            }
+            if let Some(d) = &o.summary.recording_dir {
+                println!(
+                    "  {:<24} recorded to {d}/ (run.rrd, run.mcap)",
+                    o.summary.name
+                );
             }
         }
         println!("summary: {}", dir.join("summary.json").display());
@@ -293,102 +264,6 @@ pub fn run_from_args(args: &StudyArgs, embedded: &str, source_name: &str) -> any
             errors.len() + failed.len(),
             failed.join(", ")
         );
-    }
-    Ok(())
-}
-
-/// `damping_budget.toml`: which studies go into the budget.
-#[derive(Debug, Clone, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct BudgetFile {
-    name: String,
-    #[serde(default)]
-    description: String,
-    studies: Vec<String>,
-}
-
-/// Entry point of the `damping_budget` binary: runs every case of every listed study and
-/// prints one table. `studies` maps study names to their embedded files.
-pub fn budget_main(embedded: &str, studies: &[(&str, &str)]) -> anyhow::Result<()> {
-    let args = StudyArgs::parse();
-    let text = match &args.config {
-        Some(path) => std::fs::read_to_string(path)
-            .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?,
-        None => embedded.to_string(),
-    };
-    let budget: BudgetFile =
-        toml::from_str(&text).map_err(|e| anyhow::anyhow!("damping budget file: {e}"))?;
-    let mut options = RunOptions {
-        recording: recording_settings(&args, "summary")?,
-        root: args.out.clone(),
-        plots: !args.no_plots,
-        only: Vec::new(),
-        ..RunOptions::default()
-    };
-    if let Some(j) = args.jobs {
-        options.jobs = j.max(1);
-    }
-    let stop = Arc::new(AtomicBool::new(false));
-    crate::recording::install_interrupt_handler(stop.clone()).ok();
-    let mut all: Vec<CaseOutcome> = Vec::new();
-    let mut errors = Vec::new();
-    for name in &budget.studies {
-        let Some((_, text)) = studies.iter().find(|(n, _)| n == name) else {
-            anyhow::bail!(
-                "damping budget: no study `{name}` (known: {})",
-                studies
-                    .iter()
-                    .map(|(n, _)| *n)
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            );
-        };
-        let file = StudyFile::from_toml(text, &format!("studies/{name}.toml"))?;
-        eprintln!("study {name}: {} case(s)", file.cases()?.len());
-        let (_, outcomes) = run_study(&file, &options, stop.clone())?;
-        for o in outcomes {
-            match o {
-                Ok(mut o) => {
-                    o.summary.name = format!("{name}/{}", o.summary.name);
-                    all.push(o);
-                }
-                Err(e) => errors.push(format!("{name}: {e}")),
-            }
-        }
-    }
-    let refs: Vec<&CaseOutcome> = all.iter().collect();
-    let run_id = if options.recording.is_some() {
-        std::fs::create_dir_all(options.root.join(&budget.name))?;
-        crate::recording::RunDirectory::next_run_id(&options.root, &budget.name)?
-    } else {
-        "unrecorded".into()
-    };
-    let dir = study_dir(&options, &budget.name, &run_id);
-    let summary = serde_json::json!({
-        "study": budget.name,
-        "description": budget.description,
-        "run_id": run_id,
-        "table": table_json(&refs),
-        "cases": refs.iter().map(|o| &o.summary).collect::<Vec<_>>(),
-        "errors": errors,
-    });
-    write_json(&dir.join("summary.json"), &summary)?;
-    if options.plots {
-        if let Err(e) = super::figures::write_figures(&dir, &budget.name, &refs) {
-            eprintln!("warning: plots not written: {e}");
-        }
-    }
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
-    } else {
-        println!("{}", table(&refs));
-        println!("summary: {}", dir.join("summary.json").display());
-    }
-    for e in &errors {
-        eprintln!("error: {e}");
-    }
-    if !errors.is_empty() {
-        anyhow::bail!("{} case(s) failed to run", errors.len());
     }
     Ok(())
 }

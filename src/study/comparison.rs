@@ -6,11 +6,13 @@
 
 use super::cli::StudyArgs;
 use super::config::StudyFile;
+use super::driver::{Embedded, RecordChoice};
 use super::probe::StationHistory;
 use super::runner::{run_case, write_json, RunOptions};
 use crate::measured::{compare_periods, MeasuredRecord, Quantity};
 use crate::plot::LinePlot;
-use crate::recording::{write_series_rrd, RecordingLevel, RecordingSettings, RunDirectory, Series};
+use crate::recording::{write_series_rrd, RunDirectory, Series};
+use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
@@ -45,33 +47,28 @@ fn simulated(station: &StationHistory, quantity: Quantity) -> Option<&[f64]> {
     })
 }
 
-/// Entry point of the `measured_comparison` binary. `embedded` is its TOML, `studies` the
-/// embedded study files, `embedded_csv` the shipped (synthetic) gauge file.
-pub fn comparison_main(
-    embedded: &str,
-    studies: &[(&str, &str)],
-    embedded_csv: &str,
+/// Runs the measured comparison file `text` (its study read beside `path` when there, else
+/// the embedded one; the gauge CSV from `--measured`, the file it names, or the shipped
+/// synthetic one).
+pub fn comparison_run(
+    args: &StudyArgs,
+    text: &str,
+    path: Option<&Path>,
+    embedded: &Embedded,
 ) -> anyhow::Result<()> {
-    let args = <StudyArgs as clap::Parser>::parse();
-    let text = match &args.config {
-        Some(path) => std::fs::read_to_string(path)
-            .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?,
-        None => embedded.to_string(),
-    };
     let spec: ComparisonFile =
-        toml::from_str(&text).map_err(|e| anyhow::anyhow!("comparison file: {e}"))?;
+        toml::from_str(text).map_err(|e| anyhow::anyhow!("comparison file: {e}"))?;
     let record = match &args.measured {
         Some(path) => MeasuredRecord::read(path)?,
         None => match std::fs::read_to_string(&spec.measured_csv) {
             Ok(t) => MeasuredRecord::parse(&t, &spec.measured_csv)?,
-            Err(_) => MeasuredRecord::parse(embedded_csv, &spec.measured_csv)?,
+            Err(_) => MeasuredRecord::parse(embedded.gauges_csv, &spec.measured_csv)?,
         },
     };
-    let (_, study_text) = studies
-        .iter()
-        .find(|(n, _)| *n == spec.study)
-        .ok_or_else(|| anyhow::anyhow!("comparison: no study `{}`", spec.study))?;
-    let mut file = StudyFile::from_toml(study_text, &format!("studies/{}.toml", spec.study))?;
+    let (study_text, study_source) = embedded
+        .study(&spec.study, path)
+        .map_err(|e| anyhow::anyhow!("comparison: {e}"))?;
+    let mut file = StudyFile::from_toml(&study_text, &study_source)?;
     let case = file
         .cases()?
         .into_iter()
@@ -79,15 +76,15 @@ pub fn comparison_main(
         .ok_or_else(|| anyhow::anyhow!("study `{}` has no case `{}`", spec.study, spec.case))?;
     let stations: Vec<f64> = record.gauges.iter().map(|g| g.x_m).collect();
     file.study.velocity_stations_m = Some(stations);
-    let level = match args.record.as_deref().unwrap_or("steps") {
-        "none" => None,
-        "full" => Some(RecordingLevel::Full),
-        "summary" => Some(RecordingLevel::Summary),
-        _ => Some(RecordingLevel::Steps),
-    };
+    if !args.run.cases.is_empty() {
+        anyhow::bail!(
+            "--case: the comparison runs the case its file names (`case = \"{}\"`)",
+            spec.case
+        );
+    }
     let options = RunOptions {
-        recording: level.map(RecordingSettings::with_level),
-        root: args.out.clone(),
+        recording: args.run.recording(RecordChoice::Steps)?,
+        root: args.run.out.clone(),
         progress: true,
         ..RunOptions::default()
     };
@@ -247,7 +244,7 @@ pub fn comparison_main(
         "gauges": rows,
     });
     write_json(&dir.join("summary.json"), &summary)?;
-    if args.json {
+    if args.run.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
     } else {
         print!("{table}");

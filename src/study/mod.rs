@@ -3,15 +3,19 @@
 //! bending moments, velocities, energy per mechanism), damping identification of the 2-node mode,
 //! the printed table, `summary.json` and static figures.
 
+pub mod budget;
 pub mod cli;
 pub mod comparison;
 pub mod config;
+pub mod driver;
+mod embedded;
 pub mod figures;
 pub mod probe;
 pub mod runner;
 
-pub use cli::{budget_main, study_main, StudyArgs};
-pub use comparison::comparison_main;
+pub use cli::{run_args, study_main, StudyArgs};
 pub use config::{Case, CaseSpec, StudyFile, StudyHeader};
+pub use driver::{run_file, Embedded, FileKind, RecordChoice, RunArgs};
+pub use embedded::EMBEDDED;
 pub use probe::{Histories, StationHistory, StudyProbe};
 pub use runner::{run_case, run_study, CaseOutcome, CaseSummary, RunOptions};

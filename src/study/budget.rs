@@ -1,0 +1,103 @@
+//! The damping budget: every case of every listed study side by side in one table.
+
+use super::cli::{table, table_json, StudyArgs};
+use super::config::StudyFile;
+use super::driver::{Embedded, RecordChoice};
+use super::runner::{run_study, study_dir, write_json, CaseOutcome, RunOptions};
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+/// `damping_budget.toml`: which studies go into the budget.
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BudgetFile {
+    name: String,
+    #[serde(default)]
+    description: String,
+    studies: Vec<String>,
+}
+
+/// Runs every case of every study the budget file `text` lists (each read beside `path`
+/// when there, else the embedded one) and prints one table. Default `--record summary`.
+pub fn budget_run(
+    args: &StudyArgs,
+    text: &str,
+    path: Option<&Path>,
+    embedded: &Embedded,
+) -> anyhow::Result<()> {
+    let budget: BudgetFile =
+        toml::from_str(text).map_err(|e| anyhow::anyhow!("damping budget file: {e}"))?;
+    let run = &args.run;
+    if !run.cases.is_empty() {
+        anyhow::bail!(
+            "--case: the damping budget runs every case of its studies; run one study for single cases"
+        );
+    }
+    let mut options = RunOptions {
+        recording: run.recording(RecordChoice::Summary)?,
+        root: run.out.clone(),
+        plots: !run.no_plots,
+        only: Vec::new(),
+        ..RunOptions::default()
+    };
+    if let Some(j) = run.jobs {
+        options.jobs = j.max(1);
+    }
+    let stop = Arc::new(AtomicBool::new(false));
+    crate::recording::install_interrupt_handler(stop.clone()).ok();
+    let mut all: Vec<CaseOutcome> = Vec::new();
+    let mut errors = Vec::new();
+    for name in &budget.studies {
+        let (text, source) = embedded
+            .study(name, path)
+            .map_err(|e| anyhow::anyhow!("damping budget: {e}"))?;
+        let file = StudyFile::from_toml(&text, &source)?;
+        eprintln!("study {name} ({source}): {} case(s)", file.cases()?.len());
+        let (_, outcomes) = run_study(&file, &options, stop.clone())?;
+        for o in outcomes {
+            match o {
+                Ok(mut o) => {
+                    o.summary.name = format!("{name}/{}", o.summary.name);
+                    all.push(o);
+                }
+                Err(e) => errors.push(format!("{name}: {e}")),
+            }
+        }
+    }
+    let refs: Vec<&CaseOutcome> = all.iter().collect();
+    let run_id = if options.recording.is_some() {
+        std::fs::create_dir_all(options.root.join(&budget.name))?;
+        crate::recording::RunDirectory::next_run_id(&options.root, &budget.name)?
+    } else {
+        "unrecorded".into()
+    };
+    let dir = study_dir(&options, &budget.name, &run_id);
+    let summary = serde_json::json!({
+        "study": budget.name,
+        "description": budget.description,
+        "run_id": run_id,
+        "table": table_json(&refs),
+        "cases": refs.iter().map(|o| &o.summary).collect::<Vec<_>>(),
+        "errors": errors,
+    });
+    write_json(&dir.join("summary.json"), &summary)?;
+    if options.plots {
+        if let Err(e) = super::figures::write_figures(&dir, &budget.name, &refs) {
+            eprintln!("warning: plots not written: {e}");
+        }
+    }
+    if run.json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        println!("{}", table(&refs));
+        println!("summary: {}", dir.join("summary.json").display());
+    }
+    for e in &errors {
+        eprintln!("error: {e}");
+    }
+    if !errors.is_empty() {
+        anyhow::bail!("{} case(s) failed to run", errors.len());
+    }
+    Ok(())
+}

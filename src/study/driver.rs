@@ -1,0 +1,234 @@
+//! The one driver of every run: `whipsim run`, every study binary and `whipsim` itself share
+//! these options and go through [`run_file`], whatever the file is — a study (`[study]` and
+//! cases), a plain run config (recorded as a one-case study), the damping budget (`studies =
+//! [...]`) or a measured comparison (`measured_csv = ...`).
+
+use super::config::{CaseSpec, StudyFile, StudyHeader};
+use crate::config::RunConfig;
+use crate::recording::{RecordingLevel, RecordingSettings, StepRange};
+use std::path::{Path, PathBuf};
+
+/// What a run records.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RecordChoice {
+    /// Everything of `steps`, plus the residual vector of every Newton iteration.
+    Full,
+    /// Every state variable and force component per step, and the Newton norms.
+    Steps,
+    /// Energy, bubble, modal coordinates, section loads and Newton counts per step.
+    Summary,
+    /// No `.rrd`/`.mcap` (the study's summary and figures only).
+    None,
+}
+
+fn parse_range(s: &str) -> Result<StepRange, String> {
+    s.parse()
+        .map_err(|e: crate::recording::RecordingError| e.to_string())
+}
+
+/// The options of every run.
+#[derive(clap::Args, Debug, Clone)]
+pub struct RunArgs {
+    /// What is recorded (default `steps`; `summary` for the damping budget).
+    #[arg(long, value_enum)]
+    pub record: Option<RecordChoice>,
+    /// Record every N-th step (step 0 and the last step always).
+    #[arg(long, default_value_t = 1)]
+    pub every: usize,
+    /// Full Newton iteration traces (residual vectors) for steps A..B only, e.g. `100..120`.
+    #[arg(long, value_parser = parse_range)]
+    pub trace_steps: Option<StepRange>,
+    /// Root folder of the recordings.
+    #[arg(long, default_value = "recordings")]
+    pub out: PathBuf,
+    /// Cases run at once (default: the machine's cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Run only this case (repeatable).
+    #[arg(long = "case")]
+    pub cases: Vec<String>,
+    /// Skip the static plots.
+    #[arg(long)]
+    pub no_plots: bool,
+    /// Print the summary as JSON instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Also stream live to a Rerun viewer at this gRPC URL (`default`:
+    /// rerun+http://127.0.0.1:9876/proxy), beside the .rrd files.
+    #[arg(long)]
+    pub connect: Option<String>,
+    /// Also spawn a Rerun viewer (`rerun` on PATH, e.g. from `pip install rerun-sdk==0.36.3`)
+    /// and stream to it live.
+    #[arg(long)]
+    pub spawn: bool,
+}
+
+impl RunArgs {
+    /// The recording settings, `None` for `--record none`.
+    pub fn recording(&self, default: RecordChoice) -> anyhow::Result<Option<RecordingSettings>> {
+        let level = match self.record.unwrap_or(default) {
+            RecordChoice::None => return Ok(None),
+            RecordChoice::Full => RecordingLevel::Full,
+            RecordChoice::Steps => RecordingLevel::Steps,
+            RecordChoice::Summary => RecordingLevel::Summary,
+        };
+        if self.every == 0 {
+            anyhow::bail!("--every 0: record every step (1) or every N-th (N > 1)");
+        }
+        let settings = RecordingSettings {
+            level,
+            every: self.every,
+            trace: self.trace_steps,
+            connect: self.connect.as_ref().map(|u| {
+                if u == "default" {
+                    String::new()
+                } else {
+                    u.clone()
+                }
+            }),
+            spawn: self.spawn,
+            ..RecordingSettings::default()
+        };
+        settings
+            .validate()
+            .map_err(|e| anyhow::anyhow!("recording settings: {e}"))?;
+        Ok(Some(settings))
+    }
+}
+
+/// The files compiled into a binary: the study files by name and the shipped gauge CSV.
+#[derive(Debug, Clone, Copy)]
+pub struct Embedded<'a> {
+    /// `(study name, TOML)`.
+    pub studies: &'a [(&'a str, &'a str)],
+    /// The synthetic gauge record of the measured comparison.
+    pub gauges_csv: &'a str,
+}
+
+impl Embedded<'_> {
+    /// The study `name`: the file `<name>.toml` beside `beside` if there is one, else the
+    /// embedded one.
+    pub fn study(&self, name: &str, beside: Option<&Path>) -> anyhow::Result<(String, String)> {
+        if let Some(dir) = beside.and_then(Path::parent) {
+            let path = dir.join(format!("{name}.toml"));
+            if let Ok(text) = std::fs::read_to_string(&path) {
+                return Ok((text, path.display().to_string()));
+            }
+        }
+        self.studies
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(n, t)| (t.to_string(), format!("studies/{n}.toml")))
+            .ok_or_else(|| {
+                anyhow::anyhow!(
+                    "no study `{name}` (known: {})",
+                    self.studies
+                        .iter()
+                        .map(|(n, _)| *n)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            })
+    }
+}
+
+/// What kind of file a TOML text is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileKind {
+    /// A study: `[study]`, `[base]`, `[[case]]`.
+    Study,
+    /// The damping budget: `studies = [...]`.
+    Budget,
+    /// A measured comparison: `measured_csv = ...`.
+    Comparison,
+    /// A plain run config.
+    RunConfig,
+}
+
+impl FileKind {
+    /// Tells the kind from the top-level keys; an unparsable text is a run config (whose
+    /// parser then names the error).
+    pub fn of(text: &str) -> Self {
+        match text.parse::<toml::Table>() {
+            Ok(t) if t.contains_key("study") && t.contains_key("base") => FileKind::Study,
+            Ok(t) if t.contains_key("studies") => FileKind::Budget,
+            Ok(t) if t.contains_key("measured_csv") => FileKind::Comparison,
+            _ => FileKind::RunConfig,
+        }
+    }
+}
+
+/// A plain run config as a study of one case named `run` (recorded to
+/// `<out>/<config name>/<run-id>/run/`).
+pub fn run_config_study(text: &str, source_name: &str) -> anyhow::Result<StudyFile> {
+    let config = RunConfig::from_toml(text, source_name)?;
+    config.validate()?;
+    let mut base: toml::Table = text
+        .parse()
+        .map_err(|e| anyhow::anyhow!("{source_name}: {e}"))?;
+    base.remove("name");
+    Ok(StudyFile {
+        study: StudyHeader {
+            name: config.name.clone(),
+            description: format!("run config {source_name}"),
+            identification_start_s: None,
+            velocity_stations_m: None,
+        },
+        base,
+        case: vec![CaseSpec {
+            name: "run".into(),
+            description: format!("{source_name} as given"),
+            set: None,
+        }],
+    })
+}
+
+/// Runs any whipsim TOML file with the shared options.
+pub fn run_file(
+    args: &super::StudyArgs,
+    text: &str,
+    source_name: &str,
+    path: Option<&Path>,
+    embedded: &Embedded,
+) -> anyhow::Result<()> {
+    match FileKind::of(text) {
+        FileKind::Study => {
+            let file = StudyFile::from_toml(text, source_name)?;
+            super::cli::run_study_file(args, &file)
+        }
+        FileKind::RunConfig => {
+            super::cli::run_study_file(args, &run_config_study(text, source_name)?)
+        }
+        FileKind::Budget => super::budget::budget_run(args, text, path, embedded),
+        FileKind::Comparison => super::comparison::comparison_run(args, text, path, embedded),
+    }
+}
+
+/// Every resolved case of a file, as TOML (`whipsim config`): a study's cases one after the
+/// other under `# case <name>` headings, or the one resolved run config.
+pub fn resolved_configs(text: &str, source_name: &str) -> anyhow::Result<String> {
+    match FileKind::of(text) {
+        FileKind::Study => {
+            let file = StudyFile::from_toml(text, source_name)?;
+            let mut out = String::new();
+            for case in file.cases()? {
+                out.push_str(&format!(
+                    "# ===== study {} / case {}: {}\n{}\n",
+                    file.study.name,
+                    case.name,
+                    case.description,
+                    case.config.to_toml()
+                ));
+            }
+            Ok(out)
+        }
+        FileKind::RunConfig => {
+            let config = RunConfig::from_toml(text, source_name)?;
+            config.validate()?;
+            Ok(config.to_toml())
+        }
+        FileKind::Budget | FileKind::Comparison => anyhow::bail!(
+            "{source_name} is not a run config but a list of studies: `whipsim config --config studies/<study>.toml` prints a study's cases"
+        ),
+    }
+}
