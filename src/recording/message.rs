@@ -252,14 +252,27 @@ impl Layout {
             if pad != 0 {
                 buffer.resize(buffer.len() + wire.size() - pad, 0);
             }
-            for &v in &values[k..end] {
-                match wire {
-                    Wire::Float64 => buffer.extend_from_slice(&v.to_le_bytes()),
-                    Wire::Uint64 => buffer.extend_from_slice(&(v.max(0.0) as u64).to_le_bytes()),
-                    Wire::Uint32 => buffer.extend_from_slice(&(v.max(0.0) as u32).to_le_bytes()),
-                    Wire::Uint8 => buffer.push(v.clamp(0.0, 255.0) as u8),
-                    Wire::Bool => buffer.push(u8::from(v != 0.0)),
+            let run = &values[k..end];
+            match wire {
+                Wire::Float64 => {
+                    let at = buffer.len();
+                    buffer.resize(at + 8 * run.len(), 0);
+                    for (bytes, v) in buffer[at..].chunks_exact_mut(8).zip(run) {
+                        bytes.copy_from_slice(&v.to_le_bytes());
+                    }
                 }
+                Wire::Uint64 => {
+                    for &v in run {
+                        buffer.extend_from_slice(&(v.max(0.0) as u64).to_le_bytes());
+                    }
+                }
+                Wire::Uint32 => {
+                    for &v in run {
+                        buffer.extend_from_slice(&(v.max(0.0) as u32).to_le_bytes());
+                    }
+                }
+                Wire::Uint8 => buffer.extend(run.iter().map(|&v| v.clamp(0.0, 255.0) as u8)),
+                Wire::Bool => buffer.extend(run.iter().map(|&v| u8::from(v != 0.0))),
             }
             // a short slice is padded with zeros so the message still matches its schema
             for _ in end..k + n {

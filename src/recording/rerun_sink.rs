@@ -1,6 +1,8 @@
 //! The Rerun sink: each display group of the plan is one multi-series scalar entity (one series
 //! per label), buffered for a block of steps and sent as columns (`send_columns`), so memory
-//! stays bounded and logging stays cheap; plus the 3-D view of the deformed hull, its load
+//! stays bounded and logging stays cheap; an entity starts with its first row that is not all
+//! exact zeros (a component that never acts on a DOF kind makes no entity; the MCAP file keeps
+//! every value); plus the 3-D view of the deformed hull, its load
 //! arrows and the bubble sphere, drawn from the typed state, force and bubble channels.
 
 use super::blueprint::{default_blueprint, LayoutContent};
@@ -22,6 +24,9 @@ struct EntityColumn {
     path: String,
     labels: Vec<String>,
     labels_logged: bool,
+    /// Whether a value has been non-zero yet: leading rows of exact zeros are not logged (a
+    /// force component that never acts on a DOF kind makes no entity).
+    started: bool,
     per_iteration: bool,
     steps: Vec<i64>,
     times: Vec<f64>,
@@ -364,6 +369,7 @@ impl Sink for RerunSink {
                     path: self.path(&g.path),
                     labels: g.labels.clone(),
                     labels_logged: false,
+                    started: false,
                     per_iteration,
                     steps: Vec::new(),
                     times: Vec::new(),
@@ -411,7 +417,14 @@ impl Sink for RerunSink {
     ) -> Result<(), RecordingError> {
         for &(entity, start, len) in &self.targets[channel] {
             let e = &mut self.entities[entity];
-            match values.get(start..start + len) {
+            let v = values.get(start..start + len);
+            if !e.started {
+                if v.is_some_and(|v| v.iter().all(|&x| x == 0.0)) {
+                    continue;
+                }
+                e.started = true;
+            }
+            match v {
                 Some(v) => e.values.extend_from_slice(v),
                 None => e.values.extend(std::iter::repeat_n(f64::NAN, len)),
             }
