@@ -19,7 +19,7 @@
 
 use crate::damping::{DampingConfig, ModeRef};
 use crate::dof::NodeDof;
-use crate::error::{require_non_negative, require_positive, ConfigError};
+use crate::error::{require_non_negative, require_positive, ConfigError, InvalidField};
 use crate::hull::HullConfig;
 use crate::solver::{NewmarkParameters, NewtonSettings};
 
@@ -84,20 +84,20 @@ impl SolverConfig {
     }
 
     /// Checks the values.
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    pub fn validate(&self) -> Result<(), InvalidField> {
         require_positive("solver.dt_s", self.dt_s)?;
         require_positive("solver.duration_s", self.duration_s)?;
         require_positive("solver.gamma", self.gamma)?;
         require_positive("solver.beta", self.beta)?;
         if self.gamma < 0.5 {
-            return Err(ConfigError::invalid(
+            return Err(InvalidField::new(
                 "solver.gamma",
                 self.gamma,
                 "γ < ½ adds negative numerical damping (energy grows); use γ ≥ ½",
             ));
         }
         if self.steps() > 50_000_000 {
-            return Err(ConfigError::invalid(
+            return Err(InvalidField::new(
                 "solver.duration_s",
                 self.duration_s,
                 format!(
@@ -117,14 +117,14 @@ impl SolverConfig {
             n.finite_difference_step,
         )?;
         if n.max_iterations == 0 {
-            return Err(ConfigError::invalid(
+            return Err(InvalidField::new(
                 "solver.newton.max_iterations",
                 0,
                 "at least one Newton iteration is needed",
             ));
         }
         if n.residual_tolerance == 0.0 && n.increment_tolerance == 0.0 {
-            return Err(ConfigError::invalid(
+            return Err(InvalidField::new(
                 "solver.newton.residual_tolerance",
                 0,
                 "with both tolerances zero no step can converge",
@@ -237,20 +237,20 @@ impl RunConfig {
     }
 
     /// Checks everything that does not need the built hull.
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    pub fn validate(&self) -> Result<(), InvalidField> {
         self.solver.validate()?;
         if let Some(env) = &self.environment {
             require_positive("environment.hull_axis_depth_m", env.hull_axis_depth_m)?;
         }
         if (self.hydro.is_some() || self.bubble.is_some()) && self.environment.is_none() {
-            return Err(ConfigError::invalid(
+            return Err(InvalidField::new(
                 "environment",
                 "missing",
                 "[hydro] and [bubble] need [environment] hull_axis_depth_m",
             ));
         }
         if self.bubble.is_some() && self.hydro.is_none() {
-            return Err(ConfigError::invalid(
+            return Err(InvalidField::new(
                 "hydro",
                 "missing",
                 "a [bubble] loads the hull only through the fluid: add [hydro]",

@@ -1,18 +1,73 @@
-//! Errors of the library: bad input names the field, the value and the reason.
+//! Errors of the library: bad input names the field (by its full path), the value and the
+//! reason.
+//!
+//! [`InvalidField`] is the one error for a refused value, used by every module. A module
+//! names its fields relative to its own input (`mass_kg`, `charges[0].density_kg_m3`), and the
+//! caller that knows where that input sits in the file prefixes the path with
+//! [`InvalidField::within`]: `.within("bubble")` gives `bubble.mass_kg`, `.within("case[2].set")`
+//! then gives `case[2].set.bubble.mass_kg`.
+
+/// A field whose value is refused: its full path, the value and why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("invalid `{path}` = {value}: {reason}")]
+pub struct InvalidField {
+    /// Dotted path of the field (`hull.stations[3].area_m2`, `bubble.mass_kg`).
+    pub path: String,
+    /// The offending value, as text.
+    pub value: String,
+    /// Why it is refused (and, where there is one, the valid range).
+    pub reason: String,
+}
+
+impl InvalidField {
+    /// An error for the field at `path` holding `value`.
+    pub fn new(
+        path: impl Into<String>,
+        value: impl std::fmt::Display,
+        reason: impl Into<String>,
+    ) -> Self {
+        Self {
+            path: path.into(),
+            value: value.to_string(),
+            reason: reason.into(),
+        }
+    }
+
+    /// The same error with its path placed under `prefix`: `bubble` + `mass_kg` →
+    /// `bubble.mass_kg`, `damping` + `[0].zeta` → `damping[0].zeta`. An empty prefix or an
+    /// empty path leaves the other unchanged.
+    pub fn within(mut self, prefix: impl AsRef<str>) -> Self {
+        let prefix = prefix.as_ref();
+        self.path = join_path(prefix, &self.path);
+        self
+    }
+
+    /// The same error attributed to another field (`path` replaces the old one).
+    pub fn at(mut self, path: impl Into<String>) -> Self {
+        self.path = path.into();
+        self
+    }
+}
+
+/// `prefix` and `path` joined by a dot (none before an index `[…]`).
+pub fn join_path(prefix: &str, path: &str) -> String {
+    if prefix.is_empty() {
+        path.to_string()
+    } else if path.is_empty() {
+        prefix.to_string()
+    } else if path.starts_with('[') {
+        format!("{prefix}{path}")
+    } else {
+        format!("{prefix}.{path}")
+    }
+}
 
 /// A configuration that cannot be used.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ConfigError {
     /// A field has a value that is not allowed.
-    #[error("invalid config: `{field}` = {value}: {reason}")]
-    Invalid {
-        /// Dotted path of the field (`hull.stations[3].area_m2`).
-        field: String,
-        /// The offending value, as text.
-        value: String,
-        /// Why it is refused.
-        reason: String,
-    },
+    #[error("invalid config: `{}` = {}: {}", .0.path, .0.value, .0.reason)]
+    Invalid(#[from] InvalidField),
     /// The file is not valid TOML for this schema (unknown field, wrong type, …).
     #[error("cannot parse config {source_name}: {message}")]
     Parse {
@@ -34,60 +89,124 @@ pub enum ConfigError {
 impl ConfigError {
     /// An invalid-field error.
     pub fn invalid(
-        field: impl Into<String>,
+        path: impl Into<String>,
         value: impl std::fmt::Display,
         reason: impl Into<String>,
     ) -> Self {
-        ConfigError::Invalid {
-            field: field.into(),
-            value: value.to_string(),
-            reason: reason.into(),
+        ConfigError::Invalid(InvalidField::new(path, value, reason))
+    }
+
+    /// The refused field, if this is an invalid-field error.
+    pub fn invalid_field(&self) -> Option<&InvalidField> {
+        match self {
+            ConfigError::Invalid(f) => Some(f),
+            _ => None,
+        }
+    }
+
+    /// An invalid-field error placed under `prefix` ([`InvalidField::within`]); other errors
+    /// unchanged.
+    pub fn within(self, prefix: impl AsRef<str>) -> Self {
+        match self {
+            ConfigError::Invalid(f) => ConfigError::Invalid(f.within(prefix)),
+            other => other,
         }
     }
 }
 
-/// Checks that `value` is finite and > 0.
-pub fn require_positive(field: &str, value: f64) -> Result<(), ConfigError> {
-    if !value.is_finite() {
-        return Err(ConfigError::invalid(
-            field,
-            value,
-            "must be a finite number",
-        ));
-    }
+/// Checks that `value` is finite and > 0; returns it.
+pub fn require_positive(path: &str, value: f64) -> Result<f64, InvalidField> {
+    require_finite(path, value)?;
     if value <= 0.0 {
-        return Err(ConfigError::invalid(
-            field,
-            value,
-            "must be greater than zero",
-        ));
+        return Err(InvalidField::new(path, value, "must be greater than zero"));
     }
-    Ok(())
+    Ok(value)
 }
 
-/// Checks that `value` is finite and ≥ 0.
-pub fn require_non_negative(field: &str, value: f64) -> Result<(), ConfigError> {
-    if !value.is_finite() {
-        return Err(ConfigError::invalid(
-            field,
-            value,
-            "must be a finite number",
-        ));
-    }
+/// Checks that `value` is finite and ≥ 0; returns it.
+pub fn require_non_negative(path: &str, value: f64) -> Result<f64, InvalidField> {
+    require_finite(path, value)?;
     if value < 0.0 {
-        return Err(ConfigError::invalid(field, value, "must not be negative"));
+        return Err(InvalidField::new(path, value, "must not be negative"));
     }
-    Ok(())
+    Ok(value)
 }
 
-/// Checks that `value` is finite.
-pub fn require_finite(field: &str, value: f64) -> Result<(), ConfigError> {
+/// Checks that `value` is finite; returns it.
+pub fn require_finite(path: &str, value: f64) -> Result<f64, InvalidField> {
     if !value.is_finite() {
-        return Err(ConfigError::invalid(
-            field,
+        return Err(InvalidField::new(path, value, "must be a finite number"));
+    }
+    Ok(value)
+}
+
+/// Checks that `value` is finite and lies in `[min, max]`; returns it. `unit` is written after
+/// the bounds in the message (`"s"`, `""` for a pure number).
+pub fn require_in_range(
+    path: &str,
+    value: f64,
+    min: f64,
+    max: f64,
+    unit: &str,
+) -> Result<f64, InvalidField> {
+    require_finite(path, value)?;
+    if !(min..=max).contains(&value) {
+        let unit = if unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {unit}")
+        };
+        return Err(InvalidField::new(
+            path,
             value,
-            "must be a finite number",
+            format!("must lie in [{min:e}, {max:e}]{unit}"),
         ));
     }
-    Ok(())
+    Ok(value)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn within_prefixes_the_path() {
+        let e = InvalidField::new("mass_kg", -1.0, "must be greater than zero");
+        assert_eq!(e.clone().within("bubble").path, "bubble.mass_kg");
+        assert_eq!(
+            InvalidField::new("[0].zeta", 1, "r").within("damping").path,
+            "damping[0].zeta"
+        );
+        assert_eq!(
+            e.clone().within("bubble").within("case[2].set").path,
+            "case[2].set.bubble.mass_kg"
+        );
+        assert_eq!(e.clone().within("").path, "mass_kg");
+        assert_eq!(
+            e.within("bubble").to_string(),
+            "invalid `bubble.mass_kg` = -1: must be greater than zero"
+        );
+        let c = ConfigError::from(InvalidField::new("zeta", -0.1, "must not be negative"))
+            .within("damping[0]");
+        assert_eq!(c.invalid_field().unwrap().path, "damping[0].zeta");
+        assert!(c
+            .to_string()
+            .starts_with("invalid config: `damping[0].zeta` = -0.1"));
+    }
+
+    #[test]
+    fn the_checks_name_the_path_value_and_reason() {
+        assert_eq!(require_positive("a", 2.0), Ok(2.0));
+        let e = require_positive("a", 0.0).unwrap_err();
+        assert_eq!((e.path.as_str(), e.value.as_str()), ("a", "0"));
+        assert!(require_positive("a", f64::NAN)
+            .unwrap_err()
+            .reason
+            .contains("finite"));
+        assert!(require_non_negative("a", -1.0).is_err());
+        assert_eq!(require_non_negative("a", 0.0), Ok(0.0));
+        assert!(require_finite("a", f64::INFINITY).is_err());
+        let e = require_in_range("g", 3.0, 0.5, 1.0, "").unwrap_err();
+        assert_eq!(e.reason, "must lie in [5e-1, 1e0]");
+    }
 }

@@ -3,7 +3,7 @@
 
 use crate::config::RunConfig;
 use crate::dof::hull_dof;
-use crate::error::ConfigError;
+use crate::error::{ConfigError, InvalidField};
 use crate::flow::{IncidentFlow, StillWater};
 use crate::force::point::PrescribedLoad;
 use crate::hull::{Hull, HullStructure};
@@ -27,15 +27,33 @@ pub enum SetupError {
     /// The initial state cannot be solved (singular mass matrix, …).
     #[error("initial state: {0}")]
     Initial(#[from] StepFailure),
-    /// The hydrodynamic model refused its input.
-    #[error("invalid config: `hydro.{}` = {}: {}", .0.field, .0.value, .0.reason)]
-    Hydro(#[from] crate::hydro::HydroError),
-    /// The bubble refused its input or failed to integrate.
+    /// The bubble failed to set up or integrate (its refused fields are [`SetupError::Config`]).
     #[error("bubble: {0}")]
-    Bubble(#[from] crate::bubble::BubbleError),
-    /// An internal device refused its input.
-    #[error("invalid config: internal {0}")]
-    Internal(#[from] crate::internal::InternalError),
+    Bubble(crate::bubble::BubbleError),
+}
+
+impl From<InvalidField> for SetupError {
+    fn from(e: InvalidField) -> Self {
+        SetupError::Config(e.into())
+    }
+}
+
+/// A bubble error with its refused field placed in the run config: the bubble's own fields
+/// under `bubble.`, the hull envelope it was checked against at the fields it comes from
+/// (`environment.hull_axis_depth_m`, the hull geometry), the structural step at `solver.dt_s`.
+fn bubble_error(e: crate::bubble::BubbleError) -> SetupError {
+    match e {
+        crate::bubble::BubbleError::Config(f) => {
+            let path = match f.path.as_str() {
+                "hull.axis_depth_m" => "environment.hull_axis_depth_m".to_string(),
+                "time_step_s" => "solver.dt_s".to_string(),
+                p if p.starts_with("hull.") => "hull".to_string(),
+                p => crate::error::join_path("bubble", p),
+            };
+            f.at(path).into()
+        }
+        other => SetupError::Bubble(other),
+    }
 }
 
 /// Everything a run needs, built from its config.
@@ -95,16 +113,17 @@ impl Scenario {
                         x_min_m: xs[0],
                         x_max_m: xs[xs.len() - 1],
                     };
-                    let prepared = crate::bubble::PreparedBubble::new(b, Some(&envelope))?;
-                    let flow = Arc::new(prepared.flow_for_pulses(
-                        config.solver.duration_s,
-                        b.load_pulses,
-                        b.flow,
-                    )?);
+                    let prepared = crate::bubble::PreparedBubble::new(b, Some(&envelope))
+                        .map_err(bubble_error)?;
+                    let flow = Arc::new(
+                        prepared
+                            .flow_for_pulses(config.solver.duration_s, b.load_pulses, b.flow)
+                            .map_err(bubble_error)?,
+                    );
                     match crate::bubble::check_time_step(flow.history(), config.solver.dt_s) {
                         Ok(Some(finding)) => warnings.push(finding.to_string()),
                         Ok(None) => {}
-                        Err(e) => return Err(crate::bubble::BubbleError::from(e).into()),
+                        Err(e) => return Err(bubble_error(e.into())),
                     }
                     let termination = flow.history().termination();
                     if termination.stops_loads_early() {
@@ -115,8 +134,11 @@ impl Scenario {
                 }
                 None => Arc::new(StillWater),
             };
-            let model = crate::hydro::HydroModel::new(hydro, &sections, flow.clone())?;
-            let added = model.added_mass_matrix(hull.dof_count())?;
+            let model = crate::hydro::HydroModel::new(hydro, &sections, flow.clone())
+                .map_err(|e| e.within("hydro"))?;
+            let added = model
+                .added_mass_matrix(hull.dof_count())
+                .map_err(|e| e.within("hydro"))?;
             let wet_mass = hull.mass().to_dense() + added;
             wet_modes = Some(ModalAnalysis::solve(
                 &hull.stiffness().to_dense(),
@@ -147,7 +169,7 @@ impl Scenario {
                 whipping_frequency_hz: whipping,
                 modes: &samples,
             };
-            for device in internal.build(&context)? {
+            for device in internal.build(&context).map_err(|e| e.within("internal"))? {
                 builder.push(Box::new(device));
             }
         }

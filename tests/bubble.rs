@@ -5,13 +5,14 @@
 
 use std::f64::consts::PI;
 
-use whipsim::bubble::config::{ChargeDefinition, ConfigError};
+use whipsim::bubble::config::ChargeDefinition;
 use whipsim::bubble::dynamics::{CENTRE_Z, VERTICAL_MOMENTUM};
 use whipsim::bubble::flow::{flow_of_kinematics, potential_of_kinematics};
 use whipsim::bubble::similitude::{
     rayleigh_collapse_time_s, COLE_TNT_IMPERIAL, KG_PER_LB, M_PER_FT, RAYLEIGH_COLLAPSE_FACTOR,
 };
 use whipsim::bubble::*;
+use whipsim::error::InvalidField;
 use whipsim::flow::{FlowSample, IncidentFlow};
 
 /// A small deterministic generator (xorshift64*), for random points and times.
@@ -671,7 +672,7 @@ fn report_json_has_the_agreed_shape() {
 // Bad input
 // ---------------------------------------------------------------------------------------------
 
-fn refused(config: &BubbleConfig, hull: Option<&HullEnvelope>) -> ConfigError {
+fn refused(config: &BubbleConfig, hull: Option<&HullEnvelope>) -> InvalidField {
     match PreparedBubble::new(config, hull) {
         Err(BubbleError::Config(e)) => {
             println!("refused: {e}");
@@ -691,8 +692,8 @@ fn bad_input_is_refused_with_field_value_and_reason() {
         },
         None,
     );
-    assert_eq!((e.field.as_str(), e.value.as_str()), ("mass_kg", "-1"));
-    assert!(e.reason.contains("positive"));
+    assert_eq!((e.path.as_str(), e.value.as_str()), ("mass_kg", "-1"));
+    assert!(e.reason.contains("greater than zero"));
     let e = refused(
         &BubbleConfig {
             mass_kg: 0.0,
@@ -700,7 +701,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
         },
         None,
     );
-    assert_eq!(e.field, "mass_kg");
+    assert_eq!(e.path, "mass_kg");
     let e = refused(
         &BubbleConfig {
             water_depth_m: Some(40.0),
@@ -708,7 +709,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
         },
         None,
     );
-    assert_eq!((e.field.as_str(), e.value.as_str()), ("depth_m", "50"));
+    assert_eq!((e.path.as_str(), e.value.as_str()), ("depth_m", "50"));
     assert!(e.reason.contains("sea bed"));
     let e = refused(
         &BubbleConfig {
@@ -717,7 +718,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
         },
         None,
     );
-    assert_eq!(e.field, "charge");
+    assert_eq!(e.path, "charge");
     assert!(e.reason.contains("PETN") && e.reason.contains("Pentolite"));
     let e = refused(
         &BubbleConfig {
@@ -726,7 +727,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
         },
         None,
     );
-    assert_eq!(e.field, "energy_retention");
+    assert_eq!(e.path, "energy_retention");
     let e = refused(
         &BubbleConfig {
             gas_gamma: 1.0,
@@ -734,7 +735,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
         },
         None,
     );
-    assert_eq!(e.field, "gas_gamma");
+    assert_eq!(e.path, "gas_gamma");
     let e = refused(
         &BubbleConfig {
             depth_m: f64::NAN,
@@ -742,7 +743,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
         },
         None,
     );
-    assert_eq!(e.field, "depth_m");
+    assert_eq!(e.path, "depth_m");
 
     // Hull placement.
     let hull = HullEnvelope {
@@ -759,7 +760,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
         },
         Some(&hull),
     );
-    assert!(e.field.contains("charge position") && e.reason.contains("inside or touching"));
+    assert!(e.path == "(x_m, y_m, depth_m)" && e.reason.contains("inside or touching"));
     // Touching: the charge sphere (radius 0.25 m for 100 kg TNT) reaches the hull surface.
     let e = refused(
         &BubbleConfig {
@@ -791,7 +792,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
         Some(&high),
     );
     assert_eq!(
-        (e.field.as_str(), e.value.as_str()),
+        (e.path.as_str(), e.value.as_str()),
         ("hull.axis_depth_m", "4")
     );
     assert!(e.reason.contains("free surface"));
@@ -809,7 +810,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
         tnt_equivalence: Some(1.3),
     });
     let e = refused(&custom, None);
-    assert_eq!(e.field, "charges[0].name");
+    assert_eq!(e.path, "charges[0].name");
     custom.charges[0].period_constant = None;
     let b = PreparedBubble::new(&custom, None).unwrap();
     assert!(rel(b.charge.tnt_equivalence_by_period(), 1.3) < 1e-12);
@@ -839,14 +840,14 @@ fn a_structural_time_step_too_coarse_for_the_bubble_minimum_is_refused() {
     assert!(width > 0.0 && width < 0.05);
     let e = check_time_step(&h, width).unwrap_err();
     println!("refused: {e}");
-    assert_eq!(e.field, "time_step_s");
+    assert_eq!(e.path, "time_step_s");
     assert!(e.reason.contains("steps across"));
     let warning = check_time_step(&h, width / 4.0).unwrap().unwrap();
     println!("warning: {warning}");
     assert_eq!(warning.pulse, 1);
     assert!((warning.steps_per_pulse - 4.0).abs() < 1e-9);
     assert!(check_time_step(&h, width / 20.0).unwrap().is_none());
-    assert_eq!(check_time_step(&h, -1.0).unwrap_err().field, "time_step_s");
+    assert_eq!(check_time_step(&h, -1.0).unwrap_err().path, "time_step_s");
 }
 
 #[test]

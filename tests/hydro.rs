@@ -1012,7 +1012,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
     )
     .err()
     .expect("refused");
-    assert_eq!(err.field, "density_kg_m3");
+    assert_eq!(err.path, "density_kg_m3");
     assert_eq!(err.value, "-1025");
     println!("{err}");
     let err = make(
@@ -1024,15 +1024,15 @@ fn bad_input_is_refused_with_field_value_and_reason() {
     )
     .err()
     .expect("refused");
-    assert_eq!(err.field, "added_mass.coefficient");
+    assert_eq!(err.path, "added_mass.coefficient");
     let mut bad = sections.clone();
     bad.diameter_m[1] = 0.0;
     let err = make(HydroConfig::default(), &bad).err().expect("refused");
-    assert_eq!(err.field, "diameter_m[1]");
+    assert_eq!(err.path, "diameter_m[1]");
     let mut bad = sections.clone();
     bad.axis_depth_m = 0.4; // top of a 1 m hull above z = 0
     let err = make(HydroConfig::default(), &bad).err().expect("refused");
-    assert_eq!(err.field, "axis_depth_m");
+    assert_eq!(err.path, "axis_depth_m");
     println!("{err}");
     let mut bad = sections.clone();
     bad.axis_depth_m = -3.0;
@@ -1043,7 +1043,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
         make(HydroConfig::default(), &bad)
             .err()
             .expect("refused")
-            .field,
+            .path,
         "node_x_m[2]"
     );
     let err = make(
@@ -1055,7 +1055,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
     )
     .err()
     .expect("refused");
-    assert_eq!(err.field, "drag_regularisation_speed_m_s");
+    assert_eq!(err.path, "drag_regularisation_speed_m_s");
     let err = make(
         HydroConfig {
             radiation: RadiationConfig::SubmergedCylinder {
@@ -1067,7 +1067,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
     )
     .err()
     .expect("refused");
-    assert_eq!(err.field, "radiation.reference_angular_frequency_rad_s");
+    assert_eq!(err.path, "radiation.reference_angular_frequency_rad_s");
     // L/B outside the Lewis table
     let err = make(
         HydroConfig {
@@ -1080,7 +1080,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
     )
     .err()
     .expect("refused");
-    assert_eq!(err.field, "added_mass");
+    assert_eq!(err.path, "added_mass");
     // unknown fields are refused by the deserializer
     let bad_json = r#"{"density_kg_m3": 1025.0, "densty": 1.0}"#;
     assert!(serde_json::from_str::<HydroConfig>(bad_json).is_err());

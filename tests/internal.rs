@@ -1155,11 +1155,11 @@ fn scalars_and_dof_names_say_which_device() {
 
 // ---------------------------------------------------------------- refusals
 
-fn field_of<T: std::fmt::Debug>(r: Result<T, whipsim::internal::InternalError>) -> String {
+fn field_of<T: std::fmt::Debug>(r: Result<T, whipsim::error::InvalidField>) -> String {
     let e = r.expect_err("refused");
     let message = e.to_string();
     assert!(message.contains('='), "{message}");
-    e.field().to_string()
+    e.path
 }
 
 #[test]
@@ -1178,7 +1178,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
     // does not fit inside the section
     let wide = SloshingTank::new("t", water_tank(1.0, 2.6, 0.5), 0.005, trunc).unwrap();
     let e = wide.on_hull(&mount).unwrap_err();
-    assert_eq!(e.field(), "bottom_centre_arm_m");
+    assert_eq!(e.path, "bottom_centre_arm_m");
     assert!(e.to_string().contains("does not fit"), "{e}");
     // turned by 90°, the 1 m length is athwartships and the 0.5 m breadth along: a tank of
     // 2.6 m breadth along x fits again
@@ -1192,10 +1192,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
         bottom_centre_arm_m: [0.0, 0.0, -1.49],
         ..mount
     };
-    assert_eq!(
-        good.on_hull(&low).unwrap_err().field(),
-        "bottom_centre_arm_m"
-    );
+    assert_eq!(good.on_hull(&low).unwrap_err().path, "bottom_centre_arm_m");
     // liquid deeper than the tank
     let deep = RectangularTank {
         liquid_depth_m: 1.0,
@@ -1203,7 +1200,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
         ..ok
     };
     let e = SloshingTank::new("t", deep, 0.005, trunc).unwrap_err();
-    assert_eq!(e.field(), "liquid_depth_m");
+    assert_eq!(e.path, "liquid_depth_m");
     assert!(e.to_string().contains("deeper than the tank"), "{e}");
     // zero or negative mass and dimensions
     for (tank, field) in [
@@ -1260,7 +1257,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
     );
     // a node that does not exist
     let e = good.on_hull(&TankMount { node: 3, ..mount }).unwrap_err();
-    assert_eq!(e.field(), "node");
+    assert_eq!(e.path, "node");
     assert_eq!(
         field_of(Attachment::hull_point(5, 3, [0.0, 0.0, 1.0], [0.0; 3])),
         "node"
@@ -1294,7 +1291,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
         vec![mode(70.0), mode(40.0)],
     )
     .unwrap_err();
-    assert_eq!(e.field(), "modes[].effective_mass_kg");
+    assert_eq!(e.path, "modes[].effective_mass_kg");
     assert!(e.to_string().contains("exceed the total mass"), "{e}");
     assert!(ModalSubstructure::new(
         "deck",
@@ -1408,12 +1405,12 @@ fn configuration_builds_every_device_kind() {
             ..hull
         })
         .unwrap_err();
-    assert_eq!(e.field(), "truncation");
+    assert_eq!(e.path, "tanks[0].truncation");
     // an absorber on a mode the hull did not supply
     let e = config
         .build(&HullContext { modes: &[], ..hull })
         .unwrap_err();
-    assert_eq!(e.field(), "mode");
+    assert_eq!(e.path, "absorbers[0].mode");
     // unknown fields are refused by the parser
     assert!(
         toml::from_str::<InternalConfig>("[[tanks]]\nname = \"t\"\nnode = 0\nlenght_m = 1.0")

@@ -17,29 +17,7 @@ use super::dynamics::Water;
 use super::flow::FlowOptions;
 use super::history::BubbleHistory;
 use super::similitude::SimilitudeConstants;
-
-/// Invalid input: which field, what value, and why.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("invalid {field} = {value}: {reason}")]
-pub struct ConfigError {
-    /// The field, as written in the input (`mass_kg`, `charges[0].density_kg_m3`, …).
-    pub field: String,
-    /// The offending value, as text.
-    pub value: String,
-    /// Why it is refused.
-    pub reason: String,
-}
-
-impl ConfigError {
-    /// An error for `field` holding `value`.
-    pub fn new(field: impl Into<String>, value: impl ToString, reason: impl Into<String>) -> Self {
-        Self {
-            field: field.into(),
-            value: value.to_string(),
-            reason: reason.into(),
-        }
-    }
-}
+use crate::error::{require_finite as finite, require_positive as positive, InvalidField};
 
 /// Which bubble model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -226,7 +204,7 @@ impl BubbleConfig {
     }
 
     /// The charge named by `charge`: user definitions first, then the library.
-    pub fn resolve_charge(&self) -> Result<Charge, ConfigError> {
+    pub fn resolve_charge(&self) -> Result<Charge, InvalidField> {
         let key = |s: &str| -> String {
             s.chars()
                 .filter(|c| c.is_alphanumeric())
@@ -241,7 +219,7 @@ impl BubbleConfig {
         Charge::by_name(&self.charge).ok_or_else(|| {
             let mut names = Charge::library_names();
             names.extend(self.charges.iter().map(|c| c.name.clone()));
-            ConfigError::new(
+            InvalidField::new(
                 "charge",
                 &self.charge,
                 format!("unknown charge; known: {}", names.join(", ")),
@@ -251,7 +229,7 @@ impl BubbleConfig {
 
     /// Checks every field; `hull` (if given) is checked against the free surface, the sea bed
     /// and the charge. Returns the first problem found.
-    pub fn validate(&self, hull: Option<&HullEnvelope>) -> Result<(), ConfigError> {
+    pub fn validate(&self, hull: Option<&HullEnvelope>) -> Result<(), InvalidField> {
         positive("mass_kg", self.mass_kg)?;
         positive("depth_m", self.depth_m)?;
         finite("x_m", self.x_m)?;
@@ -264,7 +242,7 @@ impl BubbleConfig {
         )?;
         let g = self.water.gravity_m_s2;
         if !(g.is_finite() && g >= 0.0) {
-            return Err(ConfigError::new(
+            return Err(InvalidField::new(
                 "water.gravity_m_s2",
                 g,
                 "must be finite and not negative",
@@ -276,7 +254,7 @@ impl BubbleConfig {
         let charge = self.resolve_charge()?;
         let gamma = self.gas_gamma;
         if !(gamma.is_finite() && gamma > 1.0 && gamma <= 5.0 / 3.0) {
-            return Err(ConfigError::new(
+            return Err(InvalidField::new(
                 "gas_gamma",
                 gamma,
                 "the ratio of specific heats must lie in (1, 5/3]",
@@ -284,7 +262,7 @@ impl BubbleConfig {
         }
         let cd = self.drag_coefficient;
         if !(cd.is_finite() && cd >= 0.0) {
-            return Err(ConfigError::new(
+            return Err(InvalidField::new(
                 "drag_coefficient",
                 cd,
                 "must be finite and not negative",
@@ -292,7 +270,7 @@ impl BubbleConfig {
         }
         let eta = self.energy_retention;
         if !(eta.is_finite() && eta > 0.0 && eta <= 1.0) {
-            return Err(ConfigError::new(
+            return Err(InvalidField::new(
                 "energy_retention",
                 eta,
                 "the fraction of gas energy kept per pulse must lie in (0, 1]",
@@ -300,7 +278,7 @@ impl BubbleConfig {
         }
         let rtol = self.relative_tolerance;
         if !(rtol.is_finite() && (1e-13..=1e-3).contains(&rtol)) {
-            return Err(ConfigError::new(
+            return Err(InvalidField::new(
                 "relative_tolerance",
                 rtol,
                 "must lie in [1e-13, 1e-3]",
@@ -312,7 +290,7 @@ impl BubbleConfig {
         }
         let similitude = charge.similitude.evaluate(self.mass_kg, self.depth_m);
         if a0 >= 0.5 * similitude.max_radius_m {
-            return Err(ConfigError::new(
+            return Err(InvalidField::new(
                 "initial_radius_m",
                 a0,
                 format!(
@@ -322,7 +300,7 @@ impl BubbleConfig {
             ));
         }
         if a0 >= self.depth_m {
-            return Err(ConfigError::new(
+            return Err(InvalidField::new(
                 "depth_m",
                 self.depth_m,
                 format!("the charge (initial bubble radius {a0:.3} m) is not under water"),
@@ -331,7 +309,7 @@ impl BubbleConfig {
         if let Some(h) = self.water_depth_m {
             positive("water_depth_m", h)?;
             if self.depth_m + a0 >= h {
-                return Err(ConfigError::new(
+                return Err(InvalidField::new(
                     "depth_m",
                     self.depth_m,
                     format!("the charge (radius {a0:.3} m) is at or below the sea bed at {h} m"),
@@ -344,18 +322,18 @@ impl BubbleConfig {
         Ok(())
     }
 
-    fn validate_hull(&self, hull: &HullEnvelope, charge_radius: f64) -> Result<(), ConfigError> {
+    fn validate_hull(&self, hull: &HullEnvelope, charge_radius: f64) -> Result<(), InvalidField> {
         positive("hull.radius_m", hull.radius_m)?;
         finite("hull.axis_depth_m", hull.axis_depth_m)?;
         if !(hull.x_min_m.is_finite() && hull.x_max_m.is_finite() && hull.x_max_m > hull.x_min_m) {
-            return Err(ConfigError::new(
+            return Err(InvalidField::new(
                 "hull.x_max_m",
                 hull.x_max_m,
                 format!("the hull must extend forward of x_min_m = {}", hull.x_min_m),
             ));
         }
         if hull.axis_depth_m - hull.radius_m <= 0.0 {
-            return Err(ConfigError::new(
+            return Err(InvalidField::new(
                 "hull.axis_depth_m",
                 hull.axis_depth_m,
                 format!(
@@ -367,7 +345,7 @@ impl BubbleConfig {
         }
         if let Some(h) = self.water_depth_m {
             if hull.axis_depth_m + hull.radius_m >= h {
-                return Err(ConfigError::new(
+                return Err(InvalidField::new(
                     "hull.axis_depth_m",
                     hull.axis_depth_m,
                     format!("the hull reaches the sea bed at {h} m"),
@@ -377,8 +355,8 @@ impl BubbleConfig {
         let p = self.charge_position_m();
         let distance = hull.distance_to_axis_m(p);
         if distance <= hull.radius_m + charge_radius {
-            return Err(ConfigError::new(
-                "charge position (x_m, y_m, depth_m)",
+            return Err(InvalidField::new(
+                "(x_m, y_m, depth_m)",
                 format!("({}, {}, {})", self.x_m, self.y_m, self.depth_m),
                 format!(
                     "the charge (radius {charge_radius:.3} m) is inside or touching the hull: \
@@ -397,27 +375,7 @@ impl BubbleConfig {
     }
 }
 
-fn finite(field: &str, v: f64) -> Result<(), ConfigError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(ConfigError::new(field, v, "must be a finite number"))
-    }
-}
-
-fn positive(field: &str, v: f64) -> Result<(), ConfigError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(ConfigError::new(
-            field,
-            v,
-            "must be a positive finite number",
-        ))
-    }
-}
-
-fn charge_from_definition(i: usize, def: &ChargeDefinition) -> Result<Charge, ConfigError> {
+fn charge_from_definition(i: usize, def: &ChargeDefinition) -> Result<Charge, InvalidField> {
     let field = |f: &str| format!("charges[{i}].{f}");
     positive(&field("density_kg_m3"), def.density_kg_m3)?;
     match (
@@ -445,7 +403,7 @@ fn charge_from_definition(i: usize, def: &ChargeDefinition) -> Result<Charge, Co
                 f,
             ))
         }
-        _ => Err(ConfigError::new(
+        _ => Err(InvalidField::new(
             field("name"),
             &def.name,
             "give either both period_constant and radius_constant, or tnt_equivalence",
@@ -501,7 +459,7 @@ pub const RECOMMENDED_STEPS_PER_PULSE: f64 = 10.0;
 pub fn check_time_step(
     history: &BubbleHistory,
     time_step_s: f64,
-) -> Result<Option<TimeStepFinding>, ConfigError> {
+) -> Result<Option<TimeStepFinding>, InvalidField> {
     positive("time_step_s", time_step_s)?;
     let narrowest = history
         .minima()
@@ -522,7 +480,7 @@ pub fn check_time_step(
         recommended_time_step_s: width / RECOMMENDED_STEPS_PER_PULSE,
     };
     if finding.steps_per_pulse < MINIMUM_STEPS_PER_PULSE {
-        Err(ConfigError::new(
+        Err(InvalidField::new(
             "time_step_s",
             time_step_s,
             format!("too coarse to resolve the bubble: {finding}"),

@@ -1,14 +1,14 @@
 //! Errors of the bubble model.
 
-use super::config::ConfigError;
 use super::integrator::IntegrationError;
+use crate::error::InvalidField;
 
 /// Anything that stops a bubble from being set up or integrated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BubbleError {
     /// Invalid input, with the field, the value and the reason.
     #[error(transparent)]
-    Config(#[from] ConfigError),
+    Config(#[from] InvalidField),
     /// The ODE integrator failed.
     #[error("bubble integration failed: {0}")]
     Integration(#[from] IntegrationError),

@@ -45,8 +45,7 @@ pub mod similitude;
 pub use calibration::{Calibration, CalibrationTarget};
 pub use charge::Charge;
 pub use config::{
-    check_time_step, hull_clearance, BubbleConfig, BubbleModelKind, ConfigError, HullEnvelope,
-    TimeStepFinding,
+    check_time_step, hull_clearance, BubbleConfig, BubbleModelKind, HullEnvelope, TimeStepFinding,
 };
 pub use dynamics::{Boundary, BoundaryKind, BubbleDynamics, Water};
 pub use error::BubbleError;

@@ -184,8 +184,12 @@ impl DampingConfig {
     pub fn validate(&self, field: &str, hull: &Hull) -> Result<(), ConfigError> {
         match self {
             DampingConfig::StiffnessProportional { beta_s, zeta, .. } => match (beta_s, zeta) {
-                (Some(b), None) => require_non_negative(&format!("{field}.beta_s"), *b)?,
-                (None, Some(z)) => require_non_negative(&format!("{field}.zeta"), *z)?,
+                (Some(b), None) => {
+                    require_non_negative(&format!("{field}.beta_s"), *b)?;
+                }
+                (None, Some(z)) => {
+                    require_non_negative(&format!("{field}.zeta"), *z)?;
+                }
                 _ => {
                     return Err(ConfigError::invalid(
                         field,

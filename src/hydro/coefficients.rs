@@ -26,7 +26,7 @@
 //! `c = 2π² ρ D² g(β)/T` ([`stokes_wang_damping`]), whose Fourier-averaged (Morison-fit) drag
 //! coefficient is exactly the Stokes–Wang C_d at every amplitude; it is finite at KC = 0.
 
-use super::HydroError;
+use crate::error::InvalidField;
 use std::f64::consts::PI;
 
 /// The bracket `g(β) = (πβ)^−½ + (πβ)^−1 − ¼(πβ)^−3/2` of the Stokes–Wang drag, dimensionless.
@@ -124,13 +124,13 @@ pub const LEWIS_J2_TABLE: [(f64, f64); 11] = [
 
 /// J₂(L/B) linearly interpolated in [`LEWIS_J2_TABLE`], dimensionless. Refuses an L/B outside
 /// the table (5…15) rather than extrapolating.
-pub fn lewis_j_factor(length_over_beam: f64) -> Result<f64, HydroError> {
+pub fn lewis_j_factor(length_over_beam: f64) -> Result<f64, InvalidField> {
     let (lo, hi) = (
         LEWIS_J2_TABLE[0].0,
         LEWIS_J2_TABLE[LEWIS_J2_TABLE.len() - 1].0,
     );
     if !(lo..=hi).contains(&length_over_beam) {
-        return Err(HydroError::new(
+        return Err(InvalidField::new(
             "length_over_beam",
             length_over_beam,
             format!("the Lewis J-factor table covers L/B = {lo}…{hi} only"),

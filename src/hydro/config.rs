@@ -1,6 +1,8 @@
 //! Configuration of the hydrodynamic model, with validation (field, value, reason).
 
-use super::HydroError;
+use crate::error::{
+    require_non_negative as non_negative, require_positive as positive, InvalidField,
+};
 use serde::{Deserialize, Serialize};
 
 /// How the inertia terms (added mass, Froude–Krylov, diffraction) are distributed over the hull.
@@ -192,42 +194,30 @@ impl Default for HydroConfig {
     }
 }
 
-fn positive(field: &str, value: f64) -> Result<(), HydroError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(HydroError::new(field, value, "must be a finite number > 0"))
-    }
-}
-
-fn non_negative(field: &str, value: f64) -> Result<(), HydroError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(HydroError::new(field, value, "must be a finite number ≥ 0"))
-    }
-}
-
 impl HydroConfig {
     /// Checks every field; the first offence is reported with its field, value and reason.
-    pub fn validate(&self) -> Result<(), HydroError> {
+    pub fn validate(&self) -> Result<(), InvalidField> {
         if self.name.trim().is_empty() {
-            return Err(HydroError::new("name", "\"\"", "must not be empty"));
+            return Err(InvalidField::new("name", "\"\"", "must not be empty"));
         }
         positive("density_kg_m3", self.density_kg_m3)?;
         positive("kinematic_viscosity_m2_s", self.kinematic_viscosity_m2_s)?;
         positive("gravity_m_s2", self.gravity_m_s2)?;
         match self.added_mass {
             AddedMassConfig::Constant { coefficient } => {
-                non_negative("added_mass.coefficient", coefficient)?
+                non_negative("added_mass.coefficient", coefficient)?;
             }
             AddedMassConfig::Lewis3d {
                 sectional_coefficient,
-            } => non_negative("added_mass.sectional_coefficient", sectional_coefficient)?,
+            } => {
+                non_negative("added_mass.sectional_coefficient", sectional_coefficient)?;
+            }
         }
         match self.drag {
             DragConfig::Off => {}
-            DragConfig::Constant { coefficient } => non_negative("drag.coefficient", coefficient)?,
+            DragConfig::Constant { coefficient } => {
+                non_negative("drag.coefficient", coefficient)?;
+            }
             DragConfig::Oscillatory {
                 reference_period_s,
                 steady_drag_coefficient,

@@ -74,26 +74,3 @@ pub mod strip;
 pub use config::{AddedMassConfig, DragConfig, HydroConfig, MassDistribution, RadiationConfig};
 pub use morison::HydroModel;
 pub use strip::{HullSections, StripGeometry};
-
-/// Refused input: which field, the value given and why.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("hydro: `{field}` = {value}: {reason}")]
-pub struct HydroError {
-    /// The offending field (`"density_kg_m3"`, `"diameter[3]"`).
-    pub field: String,
-    /// The value given, formatted.
-    pub value: String,
-    /// Why it is refused.
-    pub reason: String,
-}
-
-impl HydroError {
-    /// An error for `field` with `value` and `reason`.
-    pub fn new(field: impl Into<String>, value: impl ToString, reason: impl Into<String>) -> Self {
-        Self {
-            field: field.into(),
-            value: value.to_string(),
-            reason: reason.into(),
-        }
-    }
-}

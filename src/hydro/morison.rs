@@ -6,8 +6,8 @@ use super::config::{AddedMassConfig, DragConfig, HydroConfig, MassDistribution, 
 use super::radiation::{depth_attenuation, submerged_cylinder_damping};
 use super::regime::{DragLaw, RegimeTracker, StripRegime};
 use super::strip::{ElementIntegrals, HullSections, StripGeometry};
-use super::HydroError;
 use crate::dof::{hull_dof, NodeDof, SparsityPattern, DOFS_PER_NODE};
+use crate::error::InvalidField;
 use crate::flow::{FlowSample, IncidentFlow};
 use crate::force::{ComponentSpec, EnergyRole, ForceModel, Kinematics, ModelError, TangentFactors};
 use crate::linalg::TangentSink;
@@ -71,7 +71,7 @@ impl HydroModel {
         config: &HydroConfig,
         hull: &HullSections,
         flow: Arc<dyn IncidentFlow>,
-    ) -> Result<Self, HydroError> {
+    ) -> Result<Self, InvalidField> {
         config.validate()?;
         let geometry = StripGeometry::new(hull)?;
         let rho = config.density_kg_m3;
@@ -86,7 +86,7 @@ impl HydroModel {
             } => {
                 let ratio = length / d_max;
                 let j = lewis_j_factor(ratio).map_err(|e| {
-                    HydroError::new(
+                    InvalidField::new(
                         "added_mass",
                         format!("lewis3d at L/B = {ratio:.3}"),
                         e.reason,
@@ -105,7 +105,7 @@ impl HydroModel {
             None => {
                 let ratio = length / d_max;
                 if ratio <= 1.0 {
-                    return Err(HydroError::new(
+                    return Err(InvalidField::new(
                         "axial_added_mass_fraction",
                         "default (Lamb spheroid)",
                         format!(
@@ -128,7 +128,7 @@ impl HydroModel {
                 let reynolds = config.skin_friction_reference_speed_m_s * length
                     / config.kinematic_viscosity_m2_s;
                 if reynolds <= 1.0e3 {
-                    return Err(HydroError::new(
+                    return Err(InvalidField::new(
                         "skin_friction_reference_speed_m_s",
                         config.skin_friction_reference_speed_m_s,
                         format!(
@@ -300,10 +300,10 @@ impl HydroModel {
 
     /// The added-mass matrix M_a on `n_dofs` global DOF (≥ 6 × strips), kg / kg·m / kg·m²: add
     /// it to the hull mass matrix for wet modes. It is exactly ∂r/∂a of this model.
-    pub fn added_mass_matrix(&self, n_dofs: usize) -> Result<DMatrix<f64>, HydroError> {
+    pub fn added_mass_matrix(&self, n_dofs: usize) -> Result<DMatrix<f64>, InvalidField> {
         let needed = DOFS_PER_NODE * self.geometry.len();
         if n_dofs < needed {
-            return Err(HydroError::new(
+            return Err(InvalidField::new(
                 "n_dofs",
                 n_dofs,
                 format!(

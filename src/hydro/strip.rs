@@ -2,7 +2,7 @@
 //! shape-function integrals that distribute the inertia terms over the hull.
 
 use super::config::MassDistribution;
-use super::HydroError;
+use crate::error::InvalidField;
 use std::f64::consts::PI;
 
 /// The hull as the hydrodynamic model needs it: plain data from the hull module.
@@ -50,17 +50,17 @@ pub struct StripGeometry {
 impl StripGeometry {
     /// Checks the sections and derives the strips. Refuses fewer than two nodes, non-increasing
     /// x, a diameter ≤ 0, and a hull that is not fully below the free surface.
-    pub fn new(hull: &HullSections) -> Result<Self, HydroError> {
+    pub fn new(hull: &HullSections) -> Result<Self, InvalidField> {
         let n = hull.node_x_m.len();
         if n < 2 {
-            return Err(HydroError::new(
+            return Err(InvalidField::new(
                 "node_x_m",
                 format!("{n} nodes"),
                 "at least two hull nodes are needed for tributary lengths",
             ));
         }
         if hull.diameter_m.len() != n {
-            return Err(HydroError::new(
+            return Err(InvalidField::new(
                 "diameter_m",
                 format!("{} values", hull.diameter_m.len()),
                 format!("one diameter per hull node is needed ({n} nodes)"),
@@ -68,7 +68,7 @@ impl StripGeometry {
         }
         for (j, &x) in hull.node_x_m.iter().enumerate() {
             if !x.is_finite() {
-                return Err(HydroError::new(
+                return Err(InvalidField::new(
                     format!("node_x_m[{j}]"),
                     x,
                     "must be finite",
@@ -77,7 +77,7 @@ impl StripGeometry {
         }
         for j in 1..n {
             if hull.node_x_m[j] <= hull.node_x_m[j - 1] {
-                return Err(HydroError::new(
+                return Err(InvalidField::new(
                     format!("node_x_m[{j}]"),
                     hull.node_x_m[j],
                     "node positions must increase strictly",
@@ -86,7 +86,7 @@ impl StripGeometry {
         }
         for (j, &d) in hull.diameter_m.iter().enumerate() {
             if !(d.is_finite() && d > 0.0) {
-                return Err(HydroError::new(
+                return Err(InvalidField::new(
                     format!("diameter_m[{j}]"),
                     d,
                     "the diameter must be a finite number > 0",
@@ -96,7 +96,7 @@ impl StripGeometry {
         let h = hull.axis_depth_m;
         let d_max = hull.diameter_m.iter().cloned().fold(0.0, f64::max);
         if !(h.is_finite() && h > 0.5 * d_max) {
-            return Err(HydroError::new(
+            return Err(InvalidField::new(
                 "axis_depth_m",
                 h,
                 format!(

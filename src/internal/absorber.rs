@@ -12,7 +12,7 @@
 //! mass-normalised (`φᵀ M φ = 1`) and `φ_p = c·φ` its value at the attachment point along the
 //! absorber's direction, the modal mass there is `1/φ_p²`.
 
-use super::{require_positive, Attachment, InternalError, SprungMass};
+use super::{require_positive, Attachment, InvalidField, SprungMass};
 use std::f64::consts::PI;
 
 /// An absorber design: the tuning and the resulting mount properties.
@@ -51,11 +51,10 @@ impl TunedAbsorberDesign {
         absorber_mass_kg: f64,
         primary_modal_mass_kg: f64,
         primary_frequency_hz: f64,
-    ) -> Result<Self, InternalError> {
-        const WHO: &str = "tuned absorber";
-        require_positive(WHO, "absorber_mass_kg", absorber_mass_kg)?;
-        require_positive(WHO, "primary_modal_mass_kg", primary_modal_mass_kg)?;
-        require_positive(WHO, "primary_frequency_hz", primary_frequency_hz)?;
+    ) -> Result<Self, InvalidField> {
+        require_positive("absorber_mass_kg", absorber_mass_kg)?;
+        require_positive("primary_modal_mass_kg", primary_modal_mass_kg)?;
+        require_positive("primary_frequency_hz", primary_frequency_hz)?;
         let mu = absorber_mass_kg / primary_modal_mass_kg;
         let f = 1.0 / (1.0 + mu);
         let zeta = (3.0 * mu / (8.0 * (1.0 + mu).powi(3))).sqrt();
@@ -83,10 +82,9 @@ impl TunedAbsorberDesign {
         absorber_mass_kg: f64,
         mode_frequency_hz: f64,
         mode_shape_value: f64,
-    ) -> Result<Self, InternalError> {
+    ) -> Result<Self, InvalidField> {
         if !mode_shape_value.is_finite() || mode_shape_value == 0.0 {
-            return Err(InternalError::invalid(
-                "tuned absorber",
+            return Err(InvalidField::new(
                 "mode_shape_value",
                 mode_shape_value,
                 "the mode does not move the attachment (a node of the mode): no absorber can \
@@ -105,7 +103,7 @@ impl TunedAbsorberDesign {
         &self,
         name: impl Into<String>,
         attachment: Attachment,
-    ) -> Result<SprungMass, InternalError> {
+    ) -> Result<SprungMass, InvalidField> {
         SprungMass::new(
             name,
             attachment,

@@ -10,7 +10,7 @@
 //! An attachment is a list of (global DOF, coefficient) pairs, so a device can also sit on any
 //! single DOF (a rigid-body test DOF of [`crate::force::point`], or another device's DOF).
 
-use super::{format_vector, require_finite, InternalError};
+use super::{format_vector, require_finite, InvalidField};
 use crate::dof::{hull_dof, NodeDof, DOFS_PER_NODE};
 
 /// The support motion of a device along its direction: `x_p = Σ c_i x_i` over global DOF `i`.
@@ -20,8 +20,6 @@ pub struct Attachment {
     /// dimensionless on a translation and in m/rad on a rotation (an arm).
     terms: Vec<(usize, f64)>,
 }
-
-const WHO: &str = "attachment";
 
 impl Attachment {
     /// A support that moves exactly with global DOF `dof` (coefficient 1).
@@ -33,12 +31,10 @@ impl Attachment {
 
     /// A support given by explicit (global DOF, coefficient) pairs. Repeated DOF are summed and
     /// zero coefficients dropped. Refused: a non-finite coefficient, or no non-zero coefficient.
-    pub fn from_terms(
-        terms: impl IntoIterator<Item = (usize, f64)>,
-    ) -> Result<Self, InternalError> {
+    pub fn from_terms(terms: impl IntoIterator<Item = (usize, f64)>) -> Result<Self, InvalidField> {
         let mut merged: Vec<(usize, f64)> = Vec::new();
         for (dof, coefficient) in terms {
-            require_finite(WHO, &format!("coefficient of DOF {dof}"), coefficient)?;
+            require_finite(&format!("coefficient of DOF {dof}"), coefficient)?;
             match merged.iter_mut().find(|(d, _)| *d == dof) {
                 Some((_, c)) => *c += coefficient,
                 None => merged.push((dof, coefficient)),
@@ -46,8 +42,7 @@ impl Attachment {
         }
         merged.retain(|&(_, c)| c != 0.0);
         if merged.is_empty() {
-            return Err(InternalError::invalid(
-                WHO,
+            return Err(InvalidField::new(
                 "terms",
                 "[]",
                 "an attachment needs at least one non-zero coefficient",
@@ -67,10 +62,9 @@ impl Attachment {
         hull_node_count: usize,
         direction: [f64; 3],
         arm_m: [f64; 3],
-    ) -> Result<Self, InternalError> {
+    ) -> Result<Self, InvalidField> {
         if node >= hull_node_count {
-            return Err(InternalError::invalid(
-                WHO,
+            return Err(InvalidField::new(
                 "node",
                 node,
                 format!(
@@ -81,16 +75,14 @@ impl Attachment {
         }
         let norm = (direction[0].powi(2) + direction[1].powi(2) + direction[2].powi(2)).sqrt();
         if !norm.is_finite() || norm == 0.0 {
-            return Err(InternalError::invalid(
-                WHO,
+            return Err(InvalidField::new(
                 "direction",
                 format_vector(direction),
                 "must be a finite, non-zero vector",
             ));
         }
         if arm_m.iter().any(|c| !c.is_finite()) {
-            return Err(InternalError::invalid(
-                WHO,
+            return Err(InvalidField::new(
                 "arm_m",
                 format_vector(arm_m),
                 "must be finite",
@@ -119,8 +111,7 @@ impl Attachment {
                 .map(|(&d, c)| (hull_dof(node, d), c)),
         )
         .map_err(|_| {
-            InternalError::invalid(
-                WHO,
+            InvalidField::new(
                 "direction",
                 format_vector(direction),
                 "gives no motion at the node",

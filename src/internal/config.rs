@@ -35,7 +35,7 @@
 //! ```
 
 use super::{
-    require_non_negative, Attachment, FixedBaseMode, InternalDevice, InternalError,
+    require_non_negative, Attachment, FixedBaseMode, InternalDevice, InvalidField,
     ModalSubstructure, RectangularTank, SloshingTank, SloshingTruncation, SprungMass, TankMount,
     TunedAbsorberDesign,
 };
@@ -218,54 +218,58 @@ pub struct HullContext<'a> {
 impl InternalConfig {
     /// Builds every device against `hull`, in the order sprung masses, modal structures,
     /// absorbers, tanks. Each is a [`crate::force::ForceModel`] to add to the system (boxed).
-    pub fn build(&self, hull: &HullContext) -> Result<Vec<InternalDevice>, InternalError> {
-        let mut devices = Vec::new();
-        for c in &self.sprung_masses {
-            devices.push(c.build(hull)?);
+    /// Errors name the field by its path inside `[internal]` (`sprung_masses[0].mass_kg`);
+    /// prefix it with `.within("internal")` for the run config.
+    pub fn build(&self, hull: &HullContext) -> Result<Vec<InternalDevice>, InvalidField> {
+        let mut devices: Vec<(String, InternalDevice)> = Vec::new();
+        let mut add = |path: String, device: Result<InternalDevice, InvalidField>| {
+            device
+                .map(|d| devices.push((path.clone(), d)))
+                .map_err(|e| e.within(path))
+        };
+        for (i, c) in self.sprung_masses.iter().enumerate() {
+            add(format!("sprung_masses[{i}]"), c.build(hull))?;
         }
-        for c in &self.modal_structures {
-            devices.push(c.build(hull)?);
+        for (i, c) in self.modal_structures.iter().enumerate() {
+            add(format!("modal_structures[{i}]"), c.build(hull))?;
         }
-        for c in &self.absorbers {
-            devices.push(c.build(hull)?);
+        for (i, c) in self.absorbers.iter().enumerate() {
+            add(format!("absorbers[{i}]"), c.build(hull))?;
         }
-        for c in &self.tanks {
-            devices.push(c.build(hull)?);
+        for (i, c) in self.tanks.iter().enumerate() {
+            add(format!("tanks[{i}]"), c.build(hull))?;
         }
-        for (i, d) in devices.iter().enumerate() {
+        for (i, (path, d)) in devices.iter().enumerate() {
             use crate::force::ForceModel;
-            if devices[..i].iter().any(|p| p.name() == d.name()) {
-                return Err(InternalError::invalid(
-                    d.name(),
-                    "name",
+            if devices[..i].iter().any(|(_, p)| p.name() == d.name()) {
+                return Err(InvalidField::new(
+                    format!("{path}.name"),
                     d.name(),
                     "two internal devices have this name; names must be unique",
                 ));
             }
         }
-        Ok(devices)
+        Ok(devices.into_iter().map(|(_, d)| d).collect())
     }
 }
 
 fn point(
-    name: &str,
     node: usize,
     hull: &HullContext,
     direction: [f64; 3],
     arm_m: [f64; 3],
-) -> Result<Attachment, InternalError> {
-    Attachment::hull_point(node, hull.node_count, direction, arm_m).map_err(|e| e.for_device(name))
+) -> Result<Attachment, InvalidField> {
+    Attachment::hull_point(node, hull.node_count, direction, arm_m)
 }
 
 impl SprungMassConfig {
     /// The device. Refused: both or neither of `frequency_hz` / `stiffness_n_per_m`, both
     /// damping fields, and whatever [`SprungMass`] and [`Attachment::hull_point`] refuse.
-    pub fn build(&self, hull: &HullContext) -> Result<InternalDevice, InternalError> {
+    pub fn build(&self, hull: &HullContext) -> Result<InternalDevice, InvalidField> {
         let name = self.name.as_str();
-        let at = point(name, self.node, hull, self.direction, self.arm_m)?;
+        let at = point(self.node, hull, self.direction, self.arm_m)?;
         if self.damping_ratio.is_some() && self.damping_n_s_per_m.is_some() {
-            return Err(InternalError::invalid(
-                name,
+            return Err(InvalidField::new(
                 "damping_ratio",
                 format!("{:?}", self.damping_ratio),
                 "give either damping_ratio or damping_n_s_per_m, not both",
@@ -276,7 +280,7 @@ impl SprungMassConfig {
                 let zeta = match (self.damping_ratio, self.damping_n_s_per_m) {
                     (Some(z), _) => z,
                     (None, Some(c)) => {
-                        require_non_negative(name, "damping_n_s_per_m", c)?;
+                        require_non_negative("damping_n_s_per_m", c)?;
                         c / (2.0 * self.mass_kg * 2.0 * std::f64::consts::PI * f)
                     }
                     (None, None) => 0.0,
@@ -286,7 +290,7 @@ impl SprungMassConfig {
             (None, Some(k)) => {
                 let c = match (self.damping_ratio, self.damping_n_s_per_m) {
                     (Some(z), _) => {
-                        require_non_negative(name, "damping_ratio", z)?;
+                        require_non_negative("damping_ratio", z)?;
                         2.0 * z * (k * self.mass_kg).abs().sqrt()
                     }
                     (None, Some(c)) => c,
@@ -295,8 +299,7 @@ impl SprungMassConfig {
                 SprungMass::new(name, at, self.mass_kg, k, c)?
             }
             (f, k) => {
-                return Err(InternalError::invalid(
-                    name,
+                return Err(InvalidField::new(
                     "frequency_hz",
                     format!("{f:?} (stiffness_n_per_m {k:?})"),
                     "give exactly one of frequency_hz and stiffness_n_per_m",
@@ -309,8 +312,8 @@ impl SprungMassConfig {
 
 impl ModalStructureConfig {
     /// The device.
-    pub fn build(&self, hull: &HullContext) -> Result<InternalDevice, InternalError> {
-        let at = point(&self.name, self.node, hull, self.direction, self.arm_m)?;
+    pub fn build(&self, hull: &HullContext) -> Result<InternalDevice, InvalidField> {
+        let at = point(self.node, hull, self.direction, self.arm_m)?;
         ModalSubstructure::new(
             self.name.as_str(),
             at,
@@ -326,16 +329,15 @@ impl AbsorberConfig {
     /// attachment (`φ_p` the mass-normalised shape projected on the attachment row).
     /// Refused: a mode the hull did not supply, a shape of the wrong length, an attachment at a
     /// node of the mode, non-positive overrides.
-    pub fn build(&self, hull: &HullContext) -> Result<InternalDevice, InternalError> {
+    pub fn build(&self, hull: &HullContext) -> Result<InternalDevice, InvalidField> {
         let name = self.name.as_str();
-        let at = point(name, self.node, hull, self.direction, self.arm_m)?;
+        let at = point(self.node, hull, self.direction, self.arm_m)?;
         let mode = self
             .mode
             .checked_sub(1)
             .and_then(|i| hull.modes.get(i))
             .ok_or_else(|| {
-                InternalError::invalid(
-                    name,
+                InvalidField::new(
                     "mode",
                     self.mode,
                     format!(
@@ -346,8 +348,7 @@ impl AbsorberConfig {
                 )
             })?;
         if mode.shape.len() < hull.node_count * DOFS_PER_NODE {
-            return Err(InternalError::invalid(
-                name,
+            return Err(InvalidField::new(
                 "mode",
                 self.mode,
                 format!(
@@ -358,17 +359,22 @@ impl AbsorberConfig {
             ));
         }
         let phi = at.project(&mode.shape);
+        // the design names its own inputs; here they are `mass_kg` and the attachment `node`
         let mut design = TunedAbsorberDesign::for_mode_shape(self.mass_kg, mode.frequency_hz, phi)
-            .map_err(|e| e.for_device(name))?;
+            .map_err(|e| match e.path.as_str() {
+                "absorber_mass_kg" => e.at("mass_kg"),
+                "mode_shape_value" => e.at("node"),
+                _ => e,
+            })?;
         let big_omega = 2.0 * std::f64::consts::PI * design.primary_frequency_hz;
         if let Some(f) = self.frequency_ratio {
-            super::require_positive(name, "frequency_ratio", f)?;
+            super::require_positive("frequency_ratio", f)?;
             design.frequency_ratio = f;
             design.absorber_frequency_hz = f * design.primary_frequency_hz;
             design.stiffness_n_per_m = self.mass_kg * (f * big_omega).powi(2);
         }
         if let Some(z) = self.den_hartog_damping_ratio {
-            require_non_negative(name, "den_hartog_damping_ratio", z)?;
+            require_non_negative("den_hartog_damping_ratio", z)?;
             design.den_hartog_damping_ratio = z;
             design.damping_n_s_per_m = 2.0 * z * self.mass_kg * big_omega;
         }
@@ -397,14 +403,13 @@ impl AbsorberConfig {
 impl TankConfig {
     /// The device. Refused: default truncation without a whipping frequency, a node without a
     /// section radius, and whatever [`SloshingTank`] refuses.
-    pub fn build(&self, hull: &HullContext) -> Result<InternalDevice, InternalError> {
+    pub fn build(&self, hull: &HullContext) -> Result<InternalDevice, InvalidField> {
         let name = self.name.as_str();
         let truncation = match self.truncation {
             TruncationConfig::WhippingFrequency => match hull.whipping_frequency_hz {
                 Some(f) => SloshingTruncation::AtOrBelowFrequency { frequency_hz: f },
                 None => {
-                    return Err(InternalError::invalid(
-                        name,
+                    return Err(InvalidField::new(
                         "truncation",
                         "whipping_frequency",
                         "the hull's fundamental whipping frequency is not known here; give \
@@ -430,8 +435,7 @@ impl TankConfig {
             truncation,
         )?;
         if self.node >= hull.node_count {
-            return Err(InternalError::invalid(
-                name,
+            return Err(InvalidField::new(
                 "node",
                 self.node,
                 format!("the hull has {} nodes; no such node", hull.node_count),
@@ -442,8 +446,7 @@ impl TankConfig {
             .get(self.node)
             .copied()
             .ok_or_else(|| {
-                InternalError::invalid(
-                    name,
+                InvalidField::new(
                     "node",
                     self.node,
                     "no section radius is known for this node",

@@ -16,7 +16,7 @@
 //! kinetic. The tangent is exact: `ka m_n` on `(z_n, z_n)`, `(kx k_n + kv d_n) [1, −c_n]ᵀ[1, −c_n]`
 //! on `{z_n} ∪ support`, `ka m_k c_k c_kᵀ` on the support of each carried mass.
 
-use super::{require_non_negative, require_positive, Attachment, InternalError};
+use super::{require_non_negative, require_positive, Attachment, InvalidField};
 use crate::dof::SparsityPattern;
 use crate::force::{
     ComponentSpec, DofBinding, EnergyRole, ForceModel, Kinematics, ModelError, TangentFactors,
@@ -90,39 +90,34 @@ impl InternalDevice {
         oscillators: Vec<Oscillator>,
         carried: Vec<CarriedMass>,
         notes: Vec<String>,
-    ) -> Result<Self, InternalError> {
+    ) -> Result<Self, InvalidField> {
         let name = name.into();
         if name.trim().is_empty() {
-            return Err(InternalError::invalid(
-                "",
+            return Err(InvalidField::new(
                 "name",
                 "\"\"",
                 "a device needs a name (it prefixes its DOF and records)",
             ));
         }
         if oscillators.is_empty() && carried.is_empty() {
-            return Err(InternalError::invalid(
-                &name,
+            return Err(InvalidField::new(
                 "oscillators",
                 "[]",
                 "a device needs at least one oscillator or carried mass",
             ));
         }
         for (i, o) in oscillators.iter().enumerate() {
-            require_positive(&name, &format!("oscillators[{i}].mass_kg"), o.mass_kg)?;
+            require_positive(&format!("oscillators[{i}].mass_kg"), o.mass_kg)?;
             require_positive(
-                &name,
                 &format!("oscillators[{i}].stiffness_n_per_m"),
                 o.stiffness_n_per_m,
             )?;
             require_non_negative(
-                &name,
                 &format!("oscillators[{i}].damping_n_s_per_m"),
                 o.damping_n_s_per_m,
             )?;
             if oscillators[..i].iter().any(|p| p.label == o.label) {
-                return Err(InternalError::invalid(
-                    &name,
+                return Err(InvalidField::new(
                     format!("oscillators[{i}].label"),
                     &o.label,
                     "two oscillators of one device have this label",
@@ -130,7 +125,7 @@ impl InternalDevice {
             }
         }
         for (i, c) in carried.iter().enumerate() {
-            require_positive(&name, &format!("carried[{i}].mass_kg"), c.mass_kg)?;
+            require_positive(&format!("carried[{i}].mass_kg"), c.mass_kg)?;
         }
         let scalars = 3 * oscillators.len();
         Ok(Self {

@@ -10,7 +10,7 @@
 //! is several substructures, each carrying its own residual mass only along its direction.
 
 use super::{
-    require_non_negative, require_positive, Attachment, CarriedMass, InternalDevice, InternalError,
+    require_non_negative, require_positive, Attachment, CarriedMass, InternalDevice, InvalidField,
     Oscillator,
 };
 use std::f64::consts::PI;
@@ -59,30 +59,27 @@ impl ModalSubstructure {
         attachment: Attachment,
         total_mass_kg: f64,
         modes: Vec<FixedBaseMode>,
-    ) -> Result<Self, InternalError> {
+    ) -> Result<Self, InvalidField> {
         let name = name.into();
-        require_positive(&name, "total_mass_kg", total_mass_kg)?;
+        require_positive("total_mass_kg", total_mass_kg)?;
         if modes.is_empty() {
-            return Err(InternalError::invalid(
-                &name,
+            return Err(InvalidField::new(
                 "modes",
                 "[]",
                 "a modal substructure needs at least one mode (a rigid mass is a point mass)",
             ));
         }
         for (i, m) in modes.iter().enumerate() {
-            require_positive(&name, &format!("modes[{i}].frequency_hz"), m.frequency_hz)?;
-            require_non_negative(&name, &format!("modes[{i}].damping_ratio"), m.damping_ratio)?;
+            require_positive(&format!("modes[{i}].frequency_hz"), m.frequency_hz)?;
+            require_non_negative(&format!("modes[{i}].damping_ratio"), m.damping_ratio)?;
             require_positive(
-                &name,
                 &format!("modes[{i}].effective_mass_kg"),
                 m.effective_mass_kg,
             )?;
         }
         let sum: f64 = modes.iter().map(|m| m.effective_mass_kg).sum();
         if sum > total_mass_kg * (1.0 + MASS_SUM_SLACK) {
-            return Err(InternalError::invalid(
-                &name,
+            return Err(InvalidField::new(
                 "modes[].effective_mass_kg",
                 format!("Σ = {sum} kg"),
                 format!(
@@ -107,7 +104,7 @@ impl ModalSubstructure {
 
     /// The force model: own DOF `mode1 … modeN` (absolute displacement of each modal mass along
     /// the direction, m) and, if the residual mass is not negligible, a carried mass `residual`.
-    pub fn device(&self) -> Result<InternalDevice, InternalError> {
+    pub fn device(&self) -> Result<InternalDevice, InvalidField> {
         let oscillators = self
             .modes
             .iter()

@@ -25,7 +25,7 @@
 //! [`MAX_SLOSHING_MODES`] per axis. The truncation used is reported in the device's notes.
 
 use super::{
-    require_non_negative, require_positive, Attachment, CarriedMass, InternalDevice, InternalError,
+    require_non_negative, require_positive, Attachment, CarriedMass, InternalDevice, InvalidField,
     Oscillator, RectangularTank,
 };
 use std::f64::consts::PI;
@@ -167,7 +167,7 @@ impl SloshingTank {
         tank: RectangularTank,
         damping_ratio: f64,
         truncation: SloshingTruncation,
-    ) -> Result<Self, InternalError> {
+    ) -> Result<Self, InvalidField> {
         Self::with_gravity(name, tank, damping_ratio, truncation, STANDARD_GRAVITY)
     }
 
@@ -178,28 +178,26 @@ impl SloshingTank {
         damping_ratio: f64,
         truncation: SloshingTruncation,
         gravity_m_s2: f64,
-    ) -> Result<Self, InternalError> {
+    ) -> Result<Self, InvalidField> {
         let name = name.into();
-        tank.validate(&name)?;
-        require_non_negative(&name, "damping_ratio", damping_ratio)?;
+        tank.validate()?;
+        require_non_negative("damping_ratio", damping_ratio)?;
         if damping_ratio >= 1.0 {
-            return Err(InternalError::invalid(
-                &name,
+            return Err(InvalidField::new(
                 "damping_ratio",
                 damping_ratio,
                 "sloshing damping of an unbaffled tank is 0.1–1 %; a ratio ≥ 1 is not a \
                  damping ratio of an oscillating mode",
             ));
         }
-        require_positive(&name, "gravity_m_s2", gravity_m_s2)?;
+        require_positive("gravity_m_s2", gravity_m_s2)?;
         match truncation {
             SloshingTruncation::AtOrBelowFrequency { frequency_hz } => {
-                require_positive(&name, "truncation.frequency_hz", frequency_hz)?;
+                require_positive("truncation.frequency_hz", frequency_hz)?;
             }
             SloshingTruncation::ModeCount { modes } => {
                 if modes > MAX_SLOSHING_MODES {
-                    return Err(InternalError::invalid(
-                        &name,
+                    return Err(InvalidField::new(
                         "truncation.modes",
                         modes,
                         format!("at most {MAX_SLOSHING_MODES} sloshing modes per axis"),
@@ -369,10 +367,10 @@ impl SloshingTank {
     fn axis_parts(
         &self,
         axis: TankAxis,
-        attachment_at_height: &dyn Fn(f64) -> Result<Attachment, InternalError>,
+        attachment_at_height: &dyn Fn(f64) -> Result<Attachment, InvalidField>,
         oscillators: &mut Vec<Oscillator>,
         carried: &mut Vec<CarriedMass>,
-    ) -> Result<(), InternalError> {
+    ) -> Result<(), InvalidField> {
         for m in self.modes(axis) {
             let omega = m.angular_frequency_rad_s;
             oscillators.push(Oscillator {
@@ -399,12 +397,10 @@ impl SloshingTank {
     /// along its axis, m), rigid liquid along both axes and vertically, each at its height.
     ///
     /// Refused: a node that does not exist, a tank that does not fit inside the hull section.
-    pub fn on_hull(&self, mount: &TankMount) -> Result<InternalDevice, InternalError> {
+    pub fn on_hull(&self, mount: &TankMount) -> Result<InternalDevice, InvalidField> {
         let name = self.name.as_str();
-        Attachment::hull_point(mount.node, mount.hull_node_count, [0.0, 0.0, 1.0], [0.0; 3])
-            .map_err(|e| e.for_device(name))?;
+        Attachment::hull_point(mount.node, mount.hull_node_count, [0.0, 0.0, 1.0], [0.0; 3])?;
         self.tank.check_fits_section(
-            name,
             mount.bottom_centre_arm_m,
             mount.heading_rad,
             mount.section_radius_m,
@@ -423,7 +419,6 @@ impl SloshingTank {
         {
             let at = |height: f64| {
                 Attachment::hull_point(mount.node, mount.hull_node_count, e, arm(height))
-                    .map_err(|err| err.for_device(name))
             };
             self.axis_parts(axis, &at, &mut oscillators, &mut carried)?;
         }
@@ -435,8 +430,7 @@ impl SloshingTank {
                 mount.hull_node_count,
                 [0.0, 0.0, 1.0],
                 arm(0.5 * self.tank.liquid_depth_m),
-            )
-            .map_err(|e| e.for_device(name))?,
+            )?,
         });
         let mut notes = self.notes();
         notes.push(format!(
@@ -449,7 +443,7 @@ impl SloshingTank {
     /// The force model of the tank moving along one global DOF `dof` in the direction of its
     /// `axis` (a rigid-body test rig): the sloshing modes and the rigid liquid along that axis
     /// only, no arms.
-    pub fn on_dof(&self, dof: usize, axis: TankAxis) -> Result<InternalDevice, InternalError> {
+    pub fn on_dof(&self, dof: usize, axis: TankAxis) -> Result<InternalDevice, InvalidField> {
         let mut oscillators = Vec::new();
         let mut carried = Vec::new();
         let at = |_height: f64| Ok(Attachment::dof(dof));

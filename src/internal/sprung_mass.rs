@@ -4,7 +4,7 @@
 //! its moment about the beam axis). Any number of them may be added, each its own model.
 
 use super::{
-    require_non_negative, require_positive, Attachment, InternalDevice, InternalError, Oscillator,
+    require_non_negative, require_positive, Attachment, InternalDevice, InvalidField, Oscillator,
 };
 use std::f64::consts::PI;
 
@@ -32,11 +32,11 @@ impl SprungMass {
         mass_kg: f64,
         stiffness_n_per_m: f64,
         damping_n_s_per_m: f64,
-    ) -> Result<Self, InternalError> {
+    ) -> Result<Self, InvalidField> {
         let name = name.into();
-        require_positive(&name, "mass_kg", mass_kg)?;
-        require_positive(&name, "stiffness_n_per_m", stiffness_n_per_m)?;
-        require_non_negative(&name, "damping_n_s_per_m", damping_n_s_per_m)?;
+        require_positive("mass_kg", mass_kg)?;
+        require_positive("stiffness_n_per_m", stiffness_n_per_m)?;
+        require_non_negative("damping_n_s_per_m", damping_n_s_per_m)?;
         Ok(Self {
             name,
             mass_kg,
@@ -55,11 +55,11 @@ impl SprungMass {
         mass_kg: f64,
         frequency_hz: f64,
         damping_ratio: f64,
-    ) -> Result<Self, InternalError> {
+    ) -> Result<Self, InvalidField> {
         let name = name.into();
-        require_positive(&name, "mass_kg", mass_kg)?;
-        require_positive(&name, "frequency_hz", frequency_hz)?;
-        require_non_negative(&name, "damping_ratio", damping_ratio)?;
+        require_positive("mass_kg", mass_kg)?;
+        require_positive("frequency_hz", frequency_hz)?;
+        require_non_negative("damping_ratio", damping_ratio)?;
         let omega = 2.0 * PI * frequency_hz;
         Self::new(
             name,
@@ -82,7 +82,7 @@ impl SprungMass {
 
     /// The force model: one own DOF named `x` (the mass' absolute displacement along its
     /// direction, m), so the system calls it `<name>/x`.
-    pub fn device(&self) -> Result<InternalDevice, InternalError> {
+    pub fn device(&self) -> Result<InternalDevice, InvalidField> {
         InternalDevice::new(
             self.name.clone(),
             vec![Oscillator {

@@ -1,7 +1,7 @@
 //! A rectangular liquid tank: its inside geometry, the liquid in it, and whether it fits inside
 //! the pressure-hull section where it is placed.
 
-use super::{format_vector, require_finite, require_positive, InternalError};
+use super::{format_vector, require_finite, require_positive, InvalidField};
 
 /// Inside geometry of a rectangular tank and its liquid.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -26,16 +26,15 @@ pub(crate) fn default_density() -> f64 {
 
 impl RectangularTank {
     /// Refuses non-positive or non-finite dimensions and density, and liquid deeper than the
-    /// tank; errors name `device`.
-    pub fn validate(&self, device: &str) -> Result<(), InternalError> {
-        require_positive(device, "length_m", self.length_m)?;
-        require_positive(device, "breadth_m", self.breadth_m)?;
-        require_positive(device, "height_m", self.height_m)?;
-        require_positive(device, "liquid_depth_m", self.liquid_depth_m)?;
-        require_positive(device, "liquid_density_kg_m3", self.liquid_density_kg_m3)?;
+    /// tank; errors name the field of the tank.
+    pub fn validate(&self) -> Result<(), InvalidField> {
+        require_positive("length_m", self.length_m)?;
+        require_positive("breadth_m", self.breadth_m)?;
+        require_positive("height_m", self.height_m)?;
+        require_positive("liquid_depth_m", self.liquid_depth_m)?;
+        require_positive("liquid_density_kg_m3", self.liquid_density_kg_m3)?;
         if self.liquid_depth_m > self.height_m {
-            return Err(InternalError::invalid(
-                device,
+            return Err(InvalidField::new(
                 "liquid_depth_m",
                 self.liquid_depth_m,
                 format!(
@@ -82,16 +81,14 @@ impl RectangularTank {
     /// not checked).
     pub fn check_fits_section(
         &self,
-        device: &str,
         bottom_centre_arm_m: [f64; 3],
         heading_rad: f64,
         section_radius_m: f64,
-    ) -> Result<(), InternalError> {
-        require_positive(device, "section_radius_m", section_radius_m)?;
-        require_finite(device, "heading_rad", heading_rad)?;
+    ) -> Result<(), InvalidField> {
+        require_positive("section_radius_m", section_radius_m)?;
+        require_finite("heading_rad", heading_rad)?;
         if bottom_centre_arm_m.iter().any(|c| !c.is_finite()) {
-            return Err(InternalError::invalid(
-                device,
+            return Err(InvalidField::new(
                 "bottom_centre_arm_m",
                 format_vector(bottom_centre_arm_m),
                 "must be finite",
@@ -106,8 +103,7 @@ impl RectangularTank {
                 |acc, x| if x.1 > acc.1 { x } else { acc },
             );
         if worst.1 > section_radius_m {
-            return Err(InternalError::invalid(
-                device,
+            return Err(InvalidField::new(
                 "bottom_centre_arm_m",
                 format_vector(bottom_centre_arm_m),
                 format!(

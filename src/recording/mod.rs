@@ -50,16 +50,9 @@ use std::path::PathBuf;
 /// An error of the recording.
 #[derive(Debug, thiserror::Error)]
 pub enum RecordingError {
-    /// A setting is refused.
-    #[error("{field} = {value:?}: {reason}")]
-    InvalidSetting {
-        /// The setting.
-        field: &'static str,
-        /// Its value.
-        value: String,
-        /// Why it is refused.
-        reason: String,
-    },
+    /// A setting is refused: its path, its value and why.
+    #[error(transparent)]
+    InvalidSetting(#[from] crate::error::InvalidField),
     /// The recording context does not fit the system.
     #[error("recording context, {field}: {reason}")]
     InvalidContext {

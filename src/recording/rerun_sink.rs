@@ -8,6 +8,7 @@
 
 use super::channels::{rerun_target, Field};
 use super::RecordingError;
+use crate::error::InvalidField;
 use rerun::archetypes::{
     Arrows3D, Ellipsoids3D, LineStrips3D, Scalars, SeriesLines, TextDocument, ViewCoordinates,
 };
@@ -117,10 +118,8 @@ fn viewer_listening(url: &str) -> Result<(), RecordingError> {
         .nth(1)
         .and_then(|rest| rest.split('/').next())
         .unwrap_or("");
-    let refuse = |reason: String| RecordingError::InvalidSetting {
-        field: "connect",
-        value: url.to_string(),
-        reason,
+    let refuse = |reason: String| {
+        RecordingError::InvalidSetting(InvalidField::new("recording.connect", url, reason))
     };
     let addresses: Vec<std::net::SocketAddr> = authority
         .to_socket_addrs()

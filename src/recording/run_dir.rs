@@ -2,6 +2,7 @@
 //! configuration `config.toml` and `summary.json`.
 
 use super::RecordingError;
+use crate::error::InvalidField;
 use std::path::{Path, PathBuf};
 
 /// Refuses names that are not a plain directory name (letters, digits, `.`, `_`, `-`; not
@@ -11,11 +12,11 @@ pub fn check_name(field: &'static str, value: &str) -> Result<(), RecordingError
         .chars()
         .all(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-'));
     if value.is_empty() || value.len() > 100 || value.starts_with('.') || !ok_chars {
-        return Err(RecordingError::InvalidSetting {
+        return Err(RecordingError::InvalidSetting(InvalidField::new(
             field,
-            value: value.to_string(),
-            reason: "must be 1–100 letters, digits, `.`, `_` or `-`, not starting with `.`".into(),
-        });
+            value,
+            "must be 1–100 letters, digits, `.`, `_` or `-`, not starting with `.`",
+        )));
     }
     Ok(())
 }
@@ -43,11 +44,11 @@ impl RunDirectory {
                 .map(|mut d| d.next().is_none())
                 .unwrap_or(false);
             if !empty {
-                return Err(RecordingError::InvalidSetting {
-                    field: "run_id",
-                    value: run_id.to_string(),
-                    reason: format!("{} already holds a run", path.display()),
-                });
+                return Err(RecordingError::InvalidSetting(InvalidField::new(
+                    "run_id",
+                    run_id,
+                    format!("{} already holds a run", path.display()),
+                )));
             }
         }
         std::fs::create_dir_all(&path).map_err(|e| RecordingError::Io {
@@ -68,10 +69,12 @@ impl RunDirectory {
         (1..=9999)
             .map(|i| format!("run-{i:04}"))
             .find(|id| !dir.join(id).exists())
-            .ok_or_else(|| RecordingError::InvalidSetting {
-                field: "study",
-                value: study.to_string(),
-                reason: "holds 9999 runs; choose a run id".into(),
+            .ok_or_else(|| {
+                RecordingError::InvalidSetting(InvalidField::new(
+                    "study",
+                    study,
+                    "holds 9999 runs; choose a run id",
+                ))
             })
     }
 

@@ -1,6 +1,7 @@
 //! What a recording keeps: level, decimation and a traced step range.
 
 use super::RecordingError;
+use crate::error::InvalidField;
 use std::fmt;
 use std::str::FromStr;
 
@@ -43,11 +44,11 @@ impl FromStr for RecordingLevel {
             "full" => Ok(RecordingLevel::Full),
             "steps" => Ok(RecordingLevel::Steps),
             "summary" => Ok(RecordingLevel::Summary),
-            other => Err(RecordingError::InvalidSetting {
-                field: "recording.level",
-                value: other.to_string(),
-                reason: "expected one of full, steps, summary".into(),
-            }),
+            other => Err(RecordingError::InvalidSetting(InvalidField::new(
+                "recording.level",
+                other,
+                "expected one of full, steps, summary",
+            ))),
         }
     }
 }
@@ -80,10 +81,8 @@ impl FromStr for StepRange {
     type Err = RecordingError;
     /// Parses `A..B`.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        let invalid = |reason: &str| RecordingError::InvalidSetting {
-            field: "recording.trace",
-            value: s.to_string(),
-            reason: reason.to_string(),
+        let invalid = |reason: &str| {
+            RecordingError::InvalidSetting(InvalidField::new("recording.trace", s, reason))
         };
         let (a, b) = s
             .split_once("..")
@@ -105,11 +104,11 @@ impl FromStr for StepRange {
 impl StepRange {
     fn validate(&self) -> Result<(), RecordingError> {
         if self.end <= self.start {
-            return Err(RecordingError::InvalidSetting {
-                field: "recording.trace",
-                value: self.to_string(),
-                reason: "the range is empty: B must exceed A".into(),
-            });
+            return Err(RecordingError::InvalidSetting(InvalidField::new(
+                "recording.trace",
+                self,
+                "the range is empty: B must exceed A",
+            )));
         }
         Ok(())
     }
@@ -197,33 +196,33 @@ impl RecordingSettings {
     /// Refuses settings that cannot be honoured.
     pub fn validate(&self) -> Result<(), RecordingError> {
         if self.every == 0 {
-            return Err(RecordingError::InvalidSetting {
-                field: "recording.every",
-                value: "0".into(),
-                reason: "decimation must be at least 1 (every step)".into(),
-            });
+            return Err(RecordingError::InvalidSetting(InvalidField::new(
+                "recording.every",
+                "0",
+                "decimation must be at least 1 (every step)",
+            )));
         }
         if self.block_steps == 0 {
-            return Err(RecordingError::InvalidSetting {
-                field: "recording.block_steps",
-                value: "0".into(),
-                reason: "a block holds at least one step".into(),
-            });
+            return Err(RecordingError::InvalidSetting(InvalidField::new(
+                "recording.block_steps",
+                "0",
+                "a block holds at least one step",
+            )));
         }
         if !(self.deformation_scale.is_finite() && self.deformation_scale > 0.0) {
-            return Err(RecordingError::InvalidSetting {
-                field: "recording.deformation_scale",
-                value: self.deformation_scale.to_string(),
-                reason: "must be finite and positive".into(),
-            });
+            return Err(RecordingError::InvalidSetting(InvalidField::new(
+                "recording.deformation_scale",
+                self.deformation_scale,
+                "must be finite and positive",
+            )));
         }
         if let Some(s) = self.force_arrow_scale_m_per_n {
             if !(s.is_finite() && s > 0.0) {
-                return Err(RecordingError::InvalidSetting {
-                    field: "recording.force_arrow_scale_m_per_n",
-                    value: s.to_string(),
-                    reason: "must be finite and positive".into(),
-                });
+                return Err(RecordingError::InvalidSetting(InvalidField::new(
+                    "recording.force_arrow_scale_m_per_n",
+                    s,
+                    "must be finite and positive",
+                )));
             }
         }
         if let Some(t) = &self.trace {

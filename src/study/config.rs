@@ -17,7 +17,8 @@
 //! ```
 
 use crate::config::RunConfig;
-use crate::error::ConfigError;
+use crate::error::{ConfigError, InvalidField};
+use crate::scenario::SetupError;
 
 /// `[study]`.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -75,6 +76,27 @@ pub struct Case {
     pub description: String,
     /// The merged config.
     pub config: RunConfig,
+    /// Its index in the study's `[[case]]` list.
+    pub index: usize,
+    /// Its overrides (`[case.set]`), to tell where a refused field was written.
+    pub set: Option<toml::Table>,
+}
+
+impl Case {
+    /// `field` (a path in this case's merged config) placed where it was written:
+    /// `case[i].set.…` or `base.…`.
+    pub fn locate(&self, field: InvalidField) -> InvalidField {
+        let origin = field_origin(self.index, self.set.as_ref(), &field.path);
+        field.within(origin)
+    }
+
+    /// A setup error with its refused field (if any) located by [`Case::locate`].
+    pub fn locate_setup_error(&self, error: SetupError) -> SetupError {
+        match error {
+            SetupError::Config(ConfigError::Invalid(f)) => SetupError::from(self.locate(f)),
+            other => other,
+        }
+    }
 }
 
 /// Deep-merges `overrides` into `base`: tables merge key by key, other values replace.
@@ -143,13 +165,44 @@ impl StudyFile {
                     message: e.to_string(),
                 })?;
                 let config = RunConfig::from_toml(&text, &format!("case `{}`", spec.name))?;
-                config.validate()?;
-                Ok(Case {
+                let case = Case {
                     name: spec.name.clone(),
                     description: spec.description.clone(),
                     config,
-                })
+                    index: i,
+                    set: spec.set.clone(),
+                };
+                case.config
+                    .validate()
+                    .map_err(|e| ConfigError::from(case.locate(e)))?;
+                Ok(case)
             })
             .collect()
     }
+}
+
+/// Where the field at `path` (of a merged case config) was written: `case[i].set` when case `i`'s
+/// overrides give it (or replace an array or value on its path), else `base`.
+pub fn field_origin(case_index: usize, set: Option<&toml::Table>, path: &str) -> String {
+    let in_set = set.is_some_and(|table| path_in_table(table, path));
+    if in_set {
+        format!("case[{case_index}].set")
+    } else {
+        "base".to_string()
+    }
+}
+
+/// Whether `table` gives the value at `path` (`damping[0].zeta`): every key on the way is
+/// present, until a non-table value (which replaced the base's wholesale) or the end.
+fn path_in_table(table: &toml::Table, path: &str) -> bool {
+    let mut current = table;
+    for segment in path.split('.') {
+        let key = segment.split('[').next().unwrap_or(segment);
+        match current.get(key) {
+            None => return false,
+            Some(toml::Value::Table(inner)) => current = inner,
+            Some(_) => return true,
+        }
+    }
+    true
 }

@@ -184,6 +184,7 @@ pub fn run_case(
     let resolved = config.to_toml();
     let steps = config.solver.steps();
     let scenario = Scenario::build(config)
+        .map_err(|e: SetupError| case.locate_setup_error(e))
         .map_err(|e: SetupError| anyhow::anyhow!("case `{}`: {e}", case.name))?;
     let hull = scenario.hull.clone();
     let total = scenario.system.dimension();

@@ -1,0 +1,194 @@
+//! One error type for refused fields: every module's refusal reaches the user with the field's
+//! full path in the file (`bubble.mass_kg`, `internal.sprung_masses[0].mass_kg`,
+//! `case[2].set.damping[0].zeta`), its value and the reason.
+
+use whipsim::config::RunConfig;
+use whipsim::scenario::{Scenario, SetupError};
+use whipsim::study::StudyFile;
+
+/// A small wet hull with a charge below it and one sprung mass inside.
+const WET: &str = r#"
+name = "wet"
+[hull]
+beam_theory = "euler_bernoulli"
+[hull.uniform]
+length_m = 70.0
+elements = 6
+youngs_modulus_pa = 210.0e9
+shear_modulus_pa = 80.8e9
+area_m2 = 0.7697
+second_moment_y_m4 = 4.714
+second_moment_z_m4 = 4.714
+torsion_constant_m4 = 9.428
+mass_per_length_kg_per_m = 39447.0
+polar_inertia_per_length_kg_m = 483225.75
+outer_diameter_m = 7.0
+[solver]
+dt_s = 1.0e-3
+duration_s = 0.01
+[environment]
+hull_axis_depth_m = 50.0
+[hydro]
+density_kg_m3 = 1025.0
+[bubble]
+charge = "TNT"
+mass_kg = 100.0
+depth_m = 75.0
+x_m = 35.0
+[[internal.sprung_masses]]
+name = "engine"
+node = 3
+mass_kg = 20000.0
+frequency_hz = 8.0
+"#;
+
+/// The refusal of `text` (a panic or a successful build fails the test).
+fn refusal(text: &str) -> (String, Option<String>) {
+    let config = RunConfig::from_toml(text, "test.toml").expect("parses");
+    match Scenario::build(config) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => {
+            let path = match &e {
+                SetupError::Config(c) => c.invalid_field().map(|f| f.path.clone()),
+                _ => None,
+            };
+            println!("refused: {e}");
+            (e.to_string(), path)
+        }
+    }
+}
+
+#[test]
+fn the_wet_base_builds() {
+    let config = RunConfig::from_toml(WET, "test.toml").expect("parses");
+    Scenario::build(config).expect("builds");
+}
+
+#[test]
+fn every_module_names_the_full_path() {
+    let cases = [
+        ("mass_kg = 100.0", "mass_kg = -1.0", "bubble.mass_kg", "-1"),
+        (
+            "density_kg_m3 = 1025.0",
+            "density_kg_m3 = -1.0",
+            "hydro.density_kg_m3",
+            "-1",
+        ),
+        (
+            "mass_kg = 20000.0",
+            "mass_kg = -5.0",
+            "internal.sprung_masses[0].mass_kg",
+            "-5",
+        ),
+        (
+            "frequency_hz = 8.0",
+            "frequency_hz = 8.0\nstiffness_n_per_m = 1.0",
+            "internal.sprung_masses[0].frequency_hz",
+            "Some(8.0)",
+        ),
+        // the hull envelope the bubble is checked against comes from [environment]
+        (
+            "hull_axis_depth_m = 50.0",
+            "hull_axis_depth_m = 3.0",
+            "environment.hull_axis_depth_m",
+            "3",
+        ),
+        // a structural step far too coarse for the bubble minimum is the solver's dt
+        (
+            "dt_s = 1.0e-3\nduration_s = 0.01",
+            "dt_s = 0.05\nduration_s = 1.0",
+            "solver.dt_s",
+            "0.05",
+        ),
+        // a charge 1 m below the axis of a 7 m hull is inside it
+        (
+            "depth_m = 75.0",
+            "depth_m = 51.0",
+            "bubble.(x_m, y_m, depth_m)",
+            "(35, 0, 51)",
+        ),
+    ];
+    for (from, to, path, value) in cases {
+        let text = WET.replace(from, to);
+        let (message, found) = refusal(&text);
+        assert_eq!(found.as_deref(), Some(path), "{message}");
+        assert!(
+            message.contains(&format!("`{path}` = {value}")),
+            "the message does not name `{path}` = {value}: {message}"
+        );
+    }
+}
+
+const STUDY: &str = r#"
+[study]
+name = "paths"
+[base]
+[base.hull.uniform]
+length_m = 70.0
+elements = 4
+youngs_modulus_pa = 210.0e9
+shear_modulus_pa = 80.8e9
+area_m2 = 0.7697
+second_moment_y_m4 = 4.714
+second_moment_z_m4 = 4.714
+torsion_constant_m4 = 9.428
+mass_per_length_kg_per_m = 39447.0
+polar_inertia_per_length_kg_m = 483225.75
+outer_diameter_m = 7.0
+[base.solver]
+dt_s = 1.0e-3
+duration_s = 0.01
+[[case]]
+name = "a"
+[[case]]
+name = "b"
+set = { solver = { dt_s = 2.0e-3 } }
+[[case]]
+name = "c"
+set = { damping = [{ kind = "modal", zeta = -0.1 }] }
+"#;
+
+#[test]
+fn a_study_case_names_where_the_field_was_written() {
+    let file = StudyFile::from_toml(STUDY, "paths.toml").expect("parses");
+    let cases = file.cases().expect("the cases resolve");
+    // the damping is checked against the built hull: when the case is set up
+    let case = &cases[2];
+    let e = Scenario::build(case.config.clone())
+        .map_err(|e| case.locate_setup_error(e))
+        .err()
+        .expect("case c is refused");
+    println!("refused: {e}");
+    let field = match &e {
+        SetupError::Config(c) => c.invalid_field().expect("an invalid field").clone(),
+        other => panic!("not a config error: {other}"),
+    };
+    assert_eq!(field.path, "case[2].set.damping[0].zeta");
+    assert_eq!(field.value, "-0.1");
+    assert!(e
+        .to_string()
+        .contains("`case[2].set.damping[0].zeta` = -0.1"));
+    // case b's own dt is named in its set
+    let refused_dt = STUDY.replace("dt_s = 2.0e-3", "dt_s = 0.0");
+    let e = StudyFile::from_toml(&refused_dt, "paths.toml")
+        .expect("parses")
+        .cases()
+        .expect_err("case b is refused");
+    assert_eq!(
+        e.invalid_field().map(|f| f.path.as_str()),
+        Some("case[1].set.solver.dt_s")
+    );
+    // a bad value in the base is named there
+    let bad_base = STUDY
+        .replace("dt_s = 1.0e-3", "dt_s = -1.0e-3")
+        .replace("zeta = -0.1", "zeta = 0.1")
+        .replace("set = { solver = { dt_s = 2.0e-3 } }", "");
+    let e = StudyFile::from_toml(&bad_base, "paths.toml")
+        .expect("parses")
+        .cases()
+        .expect_err("the base is refused");
+    assert_eq!(
+        e.invalid_field().map(|f| f.path.as_str()),
+        Some("base.solver.dt_s")
+    );
+}
