@@ -6,7 +6,7 @@
 //! [hull]
 //! preset = "default_submarine"        # the embedded default
 //! beam_theory = "timoshenko"          # or "euler_bernoulli"
-//! mass = "consistent"                 # or "lumped"
+//! mass = "consistent"                 # or "consistent_translational", "lumped"
 //! ```
 
 use super::default_submarine;
@@ -54,6 +54,12 @@ pub struct UniformHull {
     pub mass_per_length_kg_per_m: f64,
     /// Polar mass inertia per length, kg·m²/m.
     pub polar_inertia_per_length_kg_m: f64,
+    /// Rotary inertia per length about y (vertical bending), kg·m²/m (default i_p/2).
+    #[serde(default)]
+    pub rotary_inertia_y_per_length_kg_m: Option<f64>,
+    /// Rotary inertia per length about z (lateral bending), kg·m²/m (default i_p/2).
+    #[serde(default)]
+    pub rotary_inertia_z_per_length_kg_m: Option<f64>,
     /// Outer diameter, m.
     pub outer_diameter_m: f64,
 }
@@ -78,7 +84,7 @@ pub struct HullConfig {
     /// Bending theory. Default `timoshenko`.
     #[serde(default)]
     pub beam_theory: BeamTheory,
-    /// Mass matrix. Default `consistent`.
+    /// Mass matrix. Default `consistent` (with the sections' rotary inertia in bending).
     #[serde(default)]
     pub mass: MassFormulation,
 }
@@ -134,6 +140,8 @@ impl HullConfig {
                     shear_area_z_m2: u.shear_area_z_m2,
                     mass_per_length_kg_per_m: u.mass_per_length_kg_per_m,
                     polar_inertia_per_length_kg_m: u.polar_inertia_per_length_kg_m,
+                    rotary_inertia_y_per_length_kg_m: u.rotary_inertia_y_per_length_kg_m,
+                    rotary_inertia_z_per_length_kg_m: u.rotary_inertia_z_per_length_kg_m,
                     outer_diameter_m: u.outer_diameter_m,
                 })
                 .collect();

@@ -23,9 +23,11 @@
 //! - **Mass**: neutrally buoyant and trimmed: the mass per length equals the displaced seawater
 //!   per length, ρ π R(x)² with ρ = 1025 kg/m³ — so the total mass equals the displacement
 //!   (≈ 2 400 t) and the centre of mass lies under the centre of buoyancy. Polar mass inertia
-//!   per length m R²/2 (mass spread over the section like a solid cylinder).
-//! - **Check**: the dry 2-node vertical frequency comes out at 3.55 Hz (Timoshenko,
-//!   consistent mass). A test pins it to the 3–4 Hz band.
+//!   per length m R²/2 (mass spread over the section like a solid cylinder), so the bending
+//!   rotary inertia per length is m R²/4 (the default, half the polar inertia).
+//! - **Check**: the dry 2-node vertical frequency comes out at 3.506 Hz (Timoshenko, consistent
+//!   mass with rotary inertia; 3.552 Hz for the shear-only beam without rotary inertia, the
+//!   default before issue 10), wet (C_a = 1) 2.495 Hz. A test pins it to the 3–4 Hz band.
 
 use super::station::Station;
 
@@ -84,6 +86,9 @@ pub fn stations() -> Vec<Station> {
                 shear_area_z_m2: Some(0.5 * area),
                 mass_per_length_kg_per_m: m,
                 polar_inertia_per_length_kg_m: m * r * r / 2.0,
+                // m R²/4 about each diameter (solid cylinder): half the polar inertia
+                rotary_inertia_y_per_length_kg_m: None,
+                rotary_inertia_z_per_length_kg_m: None,
                 outer_diameter_m: 2.0 * r,
             }
         })

@@ -1,6 +1,6 @@
 //! Hull stations: the section properties the beam is built from.
 
-use crate::error::{require_finite, require_positive, ConfigError};
+use crate::error::{require_finite, require_non_negative, require_positive, ConfigError};
 
 /// Section properties at one hull station. Element properties are the mean of the element's two
 /// end stations.
@@ -31,6 +31,15 @@ pub struct Station {
     pub mass_per_length_kg_per_m: f64,
     /// Polar mass moment of inertia per unit length about the axis, kg·m²/m.
     pub polar_inertia_per_length_kg_m: f64,
+    /// Rotary mass inertia per unit length of the section about y (the rotation θy of vertical
+    /// bending), kg·m²/m. Default half the polar inertia, exact for any axisymmetric mass
+    /// distribution (i_y + i_z = i_p, i_y = i_z). Zero removes rotary inertia from that plane.
+    #[serde(default)]
+    pub rotary_inertia_y_per_length_kg_m: Option<f64>,
+    /// Rotary mass inertia per unit length about z (the rotation θz of lateral bending),
+    /// kg·m²/m. Default half the polar inertia.
+    #[serde(default)]
+    pub rotary_inertia_z_per_length_kg_m: Option<f64>,
     /// Outer (hydrodynamic) diameter of the hull envelope, m.
     pub outer_diameter_m: f64,
 }
@@ -44,6 +53,18 @@ impl Station {
     /// Effective shear area along z, m².
     pub fn shear_area_z(&self) -> f64 {
         self.shear_area_z_m2.unwrap_or(0.5 * self.area_m2)
+    }
+
+    /// Rotary inertia per length about y (vertical bending), kg·m²/m.
+    pub fn rotary_inertia_y(&self) -> f64 {
+        self.rotary_inertia_y_per_length_kg_m
+            .unwrap_or(0.5 * self.polar_inertia_per_length_kg_m)
+    }
+
+    /// Rotary inertia per length about z (lateral bending), kg·m²/m.
+    pub fn rotary_inertia_z(&self) -> f64 {
+        self.rotary_inertia_z_per_length_kg_m
+            .unwrap_or(0.5 * self.polar_inertia_per_length_kg_m)
     }
 
     /// Checks every property; `field` is the station's path (`hull.stations[3]`).
@@ -72,6 +93,20 @@ impl Station {
         if let Some(a) = self.shear_area_z_m2 {
             require_positive(&format!("{field}.shear_area_z_m2"), a)?;
         }
+        for (name, value) in [
+            (
+                "rotary_inertia_y_per_length_kg_m",
+                self.rotary_inertia_y_per_length_kg_m,
+            ),
+            (
+                "rotary_inertia_z_per_length_kg_m",
+                self.rotary_inertia_z_per_length_kg_m,
+            ),
+        ] {
+            if let Some(i) = value {
+                require_non_negative(&format!("{field}.{name}"), i)?;
+            }
+        }
         Ok(())
     }
 
@@ -93,6 +128,8 @@ impl Station {
                 a.polar_inertia_per_length_kg_m,
                 b.polar_inertia_per_length_kg_m,
             ),
+            rotary_inertia_y_per_length_kg_m: Some(m(a.rotary_inertia_y(), b.rotary_inertia_y())),
+            rotary_inertia_z_per_length_kg_m: Some(m(a.rotary_inertia_z(), b.rotary_inertia_z())),
             outer_diameter_m: m(a.outer_diameter_m, b.outer_diameter_m),
         }
     }

@@ -183,6 +183,8 @@ pub fn uniform_beam_with_polar_inertia(
             shear_area_z_m2: shear_area_m2,
             mass_per_length_kg_per_m: 39447.0,
             polar_inertia_per_length_kg_m: polar_inertia,
+            rotary_inertia_y_per_length_kg_m: None,
+            rotary_inertia_z_per_length_kg_m: None,
             outer_diameter_m: 7.0,
         }),
         beam_theory: theory,
