@@ -49,22 +49,42 @@ enum Command {
     },
     /// Bubble calculator: similitude period and radius of a charge, and the simulated bubble
     /// history in brief (each maximum and minimum, migration per pulse, venting).
+    ///
+    /// At each bubble minimum (a collapse) the bubble keeps the fraction `--retention` of its
+    /// energy: with `--retention-of total` (the default) of its total energy, gas + hydrostatic
+    /// + liquid kinetic (images included), so that the total after the minimum is η × the total
+    /// before; with `--retention-of gas` of its gas internal energy alone (the convention
+    /// before issue 10, which keeps slightly less of the total).
+    ///
+    /// With `--config FILE` the bubble is that run config's `[bubble]` section (or a study
+    /// file's `[base.bubble]`); `--charge`,
+    /// `--mass`, `--depth`, `--water-depth`, `--retention`, `--retention-of` and `--calibrate`
+    /// override its fields when given.
     Bubble {
-        /// Charge name: TNT, HBX-1, PETN, Pentolite.
-        #[arg(long, default_value = "TNT")]
-        charge: String,
-        /// Charge mass, kg.
+        /// Run config (TOML) whose `[bubble]` section to use, or a study file (`[base.bubble]`).
+        #[arg(long, short)]
+        config: Option<PathBuf>,
+        /// Charge name: TNT, HBX-1, PETN, Pentolite. Default TNT.
         #[arg(long)]
-        mass: f64,
-        /// Charge depth below the free surface, m.
+        charge: Option<String>,
+        /// Charge mass, kg (required without --config).
         #[arg(long)]
-        depth: f64,
-        /// Bubble model (hicks).
-        #[arg(long, default_value = "hicks")]
-        model: String,
-        /// Calibrate the gas to the similitude `period` or `radius`.
-        #[arg(long, default_value = "period")]
-        calibrate: String,
+        mass: Option<f64>,
+        /// Charge depth below the free surface, m (required without --config).
+        #[arg(long)]
+        depth: Option<f64>,
+        /// Bubble model (hicks). Default: the config's, or hicks.
+        #[arg(long)]
+        model: Option<String>,
+        /// Calibrate the gas to the similitude `period` or `radius`. Default period.
+        #[arg(long)]
+        calibrate: Option<String>,
+        /// Fraction η of the bubble energy kept at each minimum, in (0, 1]. Default 0.4.
+        #[arg(long)]
+        retention: Option<f64>,
+        /// Which energy η applies to: `total` (default) or `gas`.
+        #[arg(long)]
+        retention_of: Option<String>,
         /// Water depth (a rigid sea bed), m. Default: deep water.
         #[arg(long)]
         water_depth: Option<f64>,
@@ -269,23 +289,61 @@ fn main() -> Result<()> {
             count,
         }) => modes(&config, json, count),
         Some(Command::Bubble {
+            config,
             charge,
             mass,
             depth,
             model,
             calibrate,
+            retention,
+            retention_of,
             water_depth,
             pulses,
             json,
         }) => {
-            let mut cfg = whipsim::bubble::BubbleConfig::new(charge, mass, depth);
-            cfg.model = model.parse().map_err(anyhow::Error::msg)?;
-            cfg.calibrate = match calibrate.as_str() {
-                "period" => whipsim::bubble::CalibrationTarget::Period,
-                "radius" => whipsim::bubble::CalibrationTarget::Radius,
-                other => anyhow::bail!("--calibrate `{other}`: use `period` or `radius`"),
+            let mut cfg = match &config {
+                Some(path) => bubble_section(path)?,
+                None => {
+                    let (Some(mass), Some(depth)) = (mass, depth) else {
+                        anyhow::bail!(
+                            "give --mass and --depth, or --config FILE with a [bubble] section"
+                        );
+                    };
+                    whipsim::bubble::BubbleConfig::new("TNT", mass, depth)
+                }
             };
-            cfg.water_depth_m = water_depth;
+            if let Some(charge) = charge {
+                cfg.charge = charge;
+            }
+            if let Some(mass) = mass {
+                cfg.mass_kg = mass;
+            }
+            if let Some(depth) = depth {
+                cfg.depth_m = depth;
+            }
+            if let Some(model) = model {
+                cfg.model = model.parse().map_err(anyhow::Error::msg)?;
+            }
+            if let Some(calibrate) = calibrate {
+                cfg.calibrate = match calibrate.as_str() {
+                    "period" => whipsim::bubble::CalibrationTarget::Period,
+                    "radius" => whipsim::bubble::CalibrationTarget::Radius,
+                    other => anyhow::bail!("--calibrate `{other}`: use `period` or `radius`"),
+                };
+            }
+            if let Some(eta) = retention {
+                cfg.energy_retention = eta;
+            }
+            if let Some(of) = retention_of {
+                cfg.energy_retention_of = match of.as_str() {
+                    "total" => whipsim::bubble::RetentionOf::Total,
+                    "gas" => whipsim::bubble::RetentionOf::Gas,
+                    other => anyhow::bail!("--retention-of `{other}`: use `total` or `gas`"),
+                };
+            }
+            if water_depth.is_some() {
+                cfg.water_depth_m = water_depth;
+            }
             let report = whipsim::bubble::bubble_report(&cfg, pulses)?;
             if json {
                 println!("{}", serde_json::to_string_pretty(&report)?);
@@ -311,4 +369,26 @@ fn main() -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// The `[bubble]` table of a run config, or the `[base.bubble]` table of a study file.
+fn bubble_section(path: &std::path::Path) -> anyhow::Result<whipsim::bubble::BubbleConfig> {
+    use serde::Deserialize;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
+    let table: toml::Table =
+        toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    let (field, value) = match (
+        table.get("bubble"),
+        table.get("base").and_then(|b| b.get("bubble")),
+    ) {
+        (Some(v), _) => ("bubble", v.clone()),
+        (None, Some(v)) => ("base.bubble", v.clone()),
+        (None, None) => anyhow::bail!(
+            "{}: no [bubble] section (nor a study's [base.bubble])",
+            path.display()
+        ),
+    };
+    whipsim::bubble::BubbleConfig::deserialize(value)
+        .map_err(|e| anyhow::anyhow!("{}: [{field}]: {e}", path.display()))
 }

@@ -62,6 +62,7 @@ fn test_model(
         },
         detonation_time_s: 0.0,
         energy_retention: retention,
+        energy_retention_of: whipsim::bubble::RetentionOf::Gas,
         relative_tolerance: 1e-10,
         vents_at_surface: true,
     }
@@ -621,6 +622,10 @@ fn reference_run_7_8_kg_tnt_at_10_m() {
         let mut config = BubbleConfig::new("TNT", 7.8, 10.0);
         config.drag_coefficient = 0.5;
         config.calibrate = target;
+        // with this little drag the bubble reaches its minimum with most of its energy in
+        // migration: keeping 40 % of the total would take more than the gas holds (refused,
+        // see tests/bubble_retention.rs); the gas convention applies
+        config.energy_retention_of = whipsim::bubble::RetentionOf::Gas;
         let r = bubble_report(&config, 2).unwrap();
         let (max1, min1, max2) = (r.maxima[0], r.minima[0], r.maxima[1]);
         println!(

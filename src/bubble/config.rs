@@ -9,13 +9,23 @@
 //! y_m = 20.0
 //! water_depth_m = 120.0   # optional rigid sea bed; none = deep water
 //! calibrate = "period"    # or "radius"
+//! energy_retention = 0.4  # fraction η of the bubble's energy kept at each minimum (collapse)
+//! energy_retention_of = "total"  # η of the total energy T + V P_∞ + E_g (images included),
+//!                         # taken from the gas; or "gas": the gas energy alone × η
 //! ```
+//!
+//! With `"total"` the total energy after each minimum is η × the total before. The loss is
+//! taken from the gas (radius, centre and momenta are continuous); a bubble that reaches its
+//! minimum with most of its energy in migration (little drag, `drag_coefficient` ≲ 0.5) can
+//! hold less gas energy than the loss asks for, which is refused
+//! ([`super::BubbleError::RetentionExceedsGas`]); `"gas"` always applies and keeps slightly more
+//! than η of the total (0.407–0.410 for η = 0.4, 50 kg TNT at 100 m, C_D = 2.25).
 
 use super::calibration::CalibrationTarget;
 use super::charge::Charge;
 use super::dynamics::Water;
 use super::flow::FlowOptions;
-use super::history::BubbleHistory;
+use super::history::{BubbleHistory, RetentionOf};
 use super::similitude::SimilitudeConstants;
 
 /// Invalid input: which field, what value, and why.
@@ -124,8 +134,8 @@ fn default_rtol() -> f64 {
     1e-9
 }
 
-/// Default fraction of the gas energy kept at each minimum: 0.4, so that the second period is
-/// about 0.4^(1/3) ≈ 0.74 of the first (Rayleigh–Willis T ∝ E^(1/3)), inside the 0.7–0.8
+/// Default fraction of the bubble's energy kept at each minimum: 0.4, so that the second
+/// period is about 0.4^(1/3) ≈ 0.74 of the first (Rayleigh–Willis T ∝ E^(1/3)), inside the 0.7–0.8
 /// reported for the second period [physics reference §7, *verify*; the number is ours].
 pub const DEFAULT_ENERGY_RETENTION: f64 = 0.4;
 
@@ -165,9 +175,15 @@ pub struct BubbleConfig {
     /// Migration drag coefficient on π a² (Hicks convention). Default 2.25.
     #[serde(default = "default_drag")]
     pub drag_coefficient: f64,
-    /// Fraction of the gas energy kept at each bubble minimum. Default 0.4.
+    /// Fraction η of the bubble's energy kept at each bubble minimum (a collapse), in (0, 1].
+    /// Default 0.4.
     #[serde(default = "default_retention")]
     pub energy_retention: f64,
+    /// Which energy η applies to: `total` (gas + hydrostatic + kinetic, images included:
+    /// the total energy after the minimum is η × the total before) or `gas` (the gas internal
+    /// energy alone is multiplied by η, the convention before issue 10). Default `total`.
+    #[serde(default)]
+    pub energy_retention_of: RetentionOf,
     /// Calibrate the gas constant to the similitude `period` or `radius`. Default `period`.
     #[serde(default)]
     pub calibrate: CalibrationTarget,
@@ -210,6 +226,7 @@ impl BubbleConfig {
             gas_gamma: default_gamma(),
             drag_coefficient: default_drag(),
             energy_retention: DEFAULT_ENERGY_RETENTION,
+            energy_retention_of: RetentionOf::Total,
             calibrate: CalibrationTarget::Period,
             initial_radius_m: None,
             relative_tolerance: default_rtol(),
@@ -295,7 +312,7 @@ impl BubbleConfig {
             return Err(ConfigError::new(
                 "energy_retention",
                 eta,
-                "the fraction of gas energy kept per pulse must lie in (0, 1]",
+                "the fraction of energy kept per pulse must lie in (0, 1]",
             ));
         }
         let rtol = self.relative_tolerance;

@@ -12,6 +12,20 @@ pub enum BubbleError {
     /// The ODE integrator failed.
     #[error("bubble integration failed: {0}")]
     Integration(#[from] IntegrationError),
+    /// The total-energy loss at a minimum asks for more energy than the gas holds.
+    #[error(
+        "at the bubble minimum at t = {time_s} s, keeping {retention} of the total energy means removing {removed_j:.4e} J, but the gas holds only {gas_j:.4e} J (the rest is kinetic and hydrostatic); raise energy_retention or use energy_retention_of = \"gas\""
+    )]
+    RetentionExceedsGas {
+        /// Time of the minimum, s.
+        time_s: f64,
+        /// The retention factor η.
+        retention: f64,
+        /// Energy the loss would remove, J.
+        removed_j: f64,
+        /// Gas internal energy at the minimum, J.
+        gas_j: f64,
+    },
     /// The gas constant could not be calibrated.
     #[error("cannot calibrate the bubble to the similitude {target}: {reason}")]
     Calibration {

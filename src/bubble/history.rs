@@ -2,8 +2,9 @@
 //! sampled at any time by the integrator's dense output.
 //!
 //! The integration stops at each bubble minimum (located to round-off by the dense output),
-//! where the empirical per-pulse energy loss is applied (the gas internal energy is multiplied
-//! by the retention factor: the pulse radiates the rest; only at collapses, see
+//! where the empirical per-pulse energy loss is applied (by default the bubble's total energy
+//! T + V P_∞ + E_g is multiplied by the retention factor, or its gas energy alone with
+//! [`RetentionOf::Gas`]: the pulse radiates the rest; only at collapses, see
 //! [`COLLAPSE_RADIUS_RATIO`]), and restarts from there with the new gas constant. It ends at the requested end time, or when the bubble vents at the free surface,
 //! touches the sea bed or collapses without gas; the flow is zero from then on.
 
@@ -43,14 +44,33 @@ pub struct BubbleModel {
     pub initial: InitialState,
     /// Time of detonation in the run's clock, s. Default 0.
     pub detonation_time_s: f64,
-    /// Fraction of the gas internal energy kept at each bubble minimum (dimensionless, in
-    /// (0, 1]); 1 switches the loss off.
+    /// Fraction of the energy named by `energy_retention_of` kept at each bubble minimum
+    /// (dimensionless, in (0, 1]); 1 switches the loss off.
     pub energy_retention: f64,
+    /// Which energy `energy_retention` applies to. Default [`RetentionOf::Total`].
+    pub energy_retention_of: RetentionOf,
     /// Relative tolerance of the adaptive integrator (dimensionless). Default 1e-9.
     pub relative_tolerance: f64,
     /// Whether the bubble vents when its top reaches z = 0 (true for any real case; false for
     /// free-field calibration runs and unbounded test cases).
     pub vents_at_surface: bool,
+}
+
+/// Which of the bubble's energies the per-pulse retention factor η scales at a minimum. The
+/// loss is taken from the gas in both cases (the radius, the centre and the momenta are
+/// continuous through the minimum), only its size differs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RetentionOf {
+    /// The bubble's total energy T + V P_∞ + E_g (liquid kinetic energy with the images,
+    /// hydrostatic work including the gravity potential of the migration, gas internal energy)
+    /// after the minimum is η times the total before: "the bubble keeps a fraction η of its
+    /// energy per pulse". Default.
+    #[default]
+    Total,
+    /// The gas internal energy E_g is multiplied by η (the convention before issue 10; a
+    /// stated η then keeps a slightly smaller fraction of the total energy).
+    Gas,
 }
 
 /// When to stop integrating.
@@ -396,18 +416,34 @@ impl BubbleHistory {
                         let (_, w) = current.velocities(&y);
                         let gas = current.gas_energy_j(a);
                         let previous_max = history.maxima.last().map_or(0.0, |m| m.radius_m);
-                        let retention = if previous_max >= COLLAPSE_RADIUS_RATIO * a {
-                            model.energy_retention
+                        let eta = model.energy_retention;
+                        let removed = if previous_max < COLLAPSE_RADIUS_RATIO * a {
+                            0.0
                         } else {
-                            1.0
+                            match model.energy_retention_of {
+                                RetentionOf::Gas => (1.0 - eta) * gas,
+                                RetentionOf::Total => {
+                                    (1.0 - eta) * current.energy(&y).mechanical_j()
+                                }
+                            }
                         };
+                        if removed >= gas {
+                            return Err(BubbleError::RetentionExceedsGas {
+                                time_s: t,
+                                retention: eta,
+                                removed_j: removed,
+                                gas_j: gas,
+                            });
+                        }
+                        // the gas energy is linear in the gas constant at a fixed radius
+                        let retention = if gas > 0.0 { 1.0 - removed / gas } else { 1.0 };
                         history.minima.push(Minimum {
                             time_s: t,
                             radius_m: a,
                             depth_m: depth,
                             migration_velocity_m_s: w,
                             gas_energy_j: gas,
-                            energy_removed_j: (1.0 - retention) * gas,
+                            energy_removed_j: removed,
                             pulse_width_s: None,
                         });
                         if stop.after_minima == Some(history.minima.len()) {

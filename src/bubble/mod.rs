@@ -51,7 +51,9 @@ pub use config::{
 pub use dynamics::{Boundary, BoundaryKind, BubbleDynamics, Water};
 pub use error::BubbleError;
 pub use flow::{BubbleFlow, BubbleKinematics, FlowOptions};
-pub use history::{BubbleHistory, BubbleModel, BubbleState, InitialState, StopRule, Termination};
+pub use history::{
+    BubbleHistory, BubbleModel, BubbleState, InitialState, RetentionOf, StopRule, Termination,
+};
 pub use probe::BubbleProbe;
 pub use report::{bubble_report, render_text, BubbleReport};
 pub use setup::PreparedBubble;

@@ -4,7 +4,7 @@
 use super::calibration::{Calibration, CalibrationTarget};
 use super::config::BubbleConfig;
 use super::error::BubbleError;
-use super::history::{StopRule, Termination};
+use super::history::{RetentionOf, StopRule, Termination};
 use super::setup::PreparedBubble;
 
 /// Similitude values, as reported.
@@ -71,8 +71,10 @@ pub struct BubbleReport {
     pub gas_gamma: f64,
     /// Drag coefficient used.
     pub drag_coefficient: f64,
-    /// Energy retention per pulse used.
+    /// Energy retention per pulse used (dimensionless).
     pub energy_retention: f64,
+    /// Which energy the retention applies to.
+    pub energy_retention_of: RetentionOf,
     /// Water depth used, m (none: deep water).
     pub water_depth_m: Option<f64>,
 }
@@ -149,6 +151,7 @@ pub fn bubble_report(config: &BubbleConfig, pulses: usize) -> Result<BubbleRepor
         gas_gamma: config.gas_gamma,
         drag_coefficient: config.drag_coefficient,
         energy_retention: config.energy_retention,
+        energy_retention_of: config.energy_retention_of,
         water_depth_m: config.water_depth_m,
     })
 }
@@ -179,10 +182,14 @@ pub fn render_text(report: &BubbleReport) -> String {
     let _ = writeln!(
         s,
         "Model:       incompressible migrating bubble (Hicks), gas γ = {}, drag C_D = {}, \
-         {:.0} % of the gas energy kept per pulse",
+         {:.0} % of the {} energy kept per pulse",
         report.gas_gamma,
         report.drag_coefficient,
-        100.0 * report.energy_retention
+        100.0 * report.energy_retention,
+        match report.energy_retention_of {
+            RetentionOf::Total => "total",
+            RetentionOf::Gas => "gas",
+        }
     );
     let _ = writeln!(
         s,

@@ -55,6 +55,7 @@ impl PreparedBubble {
             },
             detonation_time_s: config.detonation_time_s,
             energy_retention: config.energy_retention,
+            energy_retention_of: config.energy_retention_of,
             relative_tolerance: config.relative_tolerance,
             vents_at_surface: true,
         };
