@@ -209,8 +209,13 @@ fn model_with(
 fn tangents_match_finite_differences_in_a_non_uniform_flow() {
     let flow: Arc<dyn IncidentFlow> = Arc::new(ShearWaveFlow::example());
     let sections = hull(5, 12.0, 8.0);
+    // the Froude–Krylov and axial-load switches too: off, their terms leave residual and tangent
+    let switches = [(true, true), (false, true), (true, false)];
     for distribution in [MassDistribution::Consistent, MassDistribution::Lumped] {
-        for convective in [false, true] {
+        for (convective, (froude_krylov, axial_loads)) in [false, true]
+            .into_iter()
+            .flat_map(|c| switches.map(|s| (c, s)))
+        {
             let config = HydroConfig {
                 mass_distribution: distribution,
                 convective_acceleration: convective,
@@ -218,13 +223,25 @@ fn tangents_match_finite_differences_in_a_non_uniform_flow() {
                 radiation: RadiationConfig::SubmergedCylinder {
                     reference_angular_frequency_rad_s: 1.2,
                 },
+                froude_krylov,
+                axial_loads,
                 ..Default::default()
             };
             let mut model = model_with(config, &sections, flow.clone());
             let (x, v, a) = test_state(5, 1.0);
+            if !axial_loads {
+                let r = residual(&mut model, 0.7, &x, &v, &a);
+                for node in 0..5 {
+                    assert_eq!(
+                        r[hull_dof(node, NodeDof::U)],
+                        0.0,
+                        "axial load at node {node}"
+                    );
+                }
+            }
             let errors = tangent_errors(&mut model, 0.7, &x, &v, &a);
             println!(
-                "{distribution:?} convective={convective}: ∂x {:.2e} ∂v {:.2e} ∂a {:.2e}",
+                "{distribution:?} convective={convective} FK={froude_krylov} axial={axial_loads}: ∂x {:.2e} ∂v {:.2e} ∂a {:.2e}",
                 errors[0], errors[1], errors[2]
             );
             let limit = if convective { 1e-5 } else { 1e-6 };

@@ -145,6 +145,20 @@ pub struct HydroConfig {
     /// Distribution of the inertia terms. Default consistent.
     #[serde(default)]
     pub mass_distribution: MassDistribution,
+    /// Include the Froude–Krylov force (the incident-flow pressure gradient, ρA u̇) on the
+    /// strips, normal and axial. Default true; false keeps diffraction (C_a ρA u̇) and added mass.
+    #[serde(default = "default_true")]
+    pub froude_krylov: bool,
+    /// Include every axial hydrodynamic load: axial Froude–Krylov, axial added mass and
+    /// diffraction, and skin friction. Default true; false leaves the hull's axial motion to the
+    /// structure (its axial work otherwise appears in the damping budget as energy of the axial
+    /// modes, see the per-mode ledger).
+    #[serde(default = "default_true")]
+    pub axial_loads: bool,
+}
+
+fn default_true() -> bool {
+    true
 }
 
 fn one() -> f64 {
@@ -188,6 +202,8 @@ impl Default for HydroConfig {
             radiation: RadiationConfig::default(),
             convective_acceleration: false,
             mass_distribution: MassDistribution::default(),
+            froude_krylov: true,
+            axial_loads: true,
         }
     }
 }

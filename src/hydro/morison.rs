@@ -52,6 +52,10 @@ pub struct HydroModel {
     added_mass_coefficient: f64,
     axial_added_mass_fraction: f64,
     skin_friction_coefficient: f64,
+    /// Froude–Krylov factor on the normal loads: 1 on, 0 off (`froude_krylov`).
+    froude_krylov: f64,
+    /// Froude–Krylov factor on the axial load: 0 when FK or the axial loads are off.
+    axial_froude_krylov: f64,
     regularisation: f64,
     convective: bool,
     distribution: MassDistribution,
@@ -101,6 +105,7 @@ impl HydroModel {
         };
 
         let axial_added_mass_fraction = match config.axial_added_mass_fraction {
+            _ if !config.axial_loads => 0.0,
             Some(k) => k,
             None => {
                 let ratio = length / d_max;
@@ -123,6 +128,7 @@ impl HydroModel {
         };
 
         let skin_friction_coefficient = match config.skin_friction_coefficient {
+            _ if !config.axial_loads => 0.0,
             Some(c) => c,
             None => {
                 let reynolds = config.skin_friction_reference_speed_m_s * length
@@ -211,6 +217,21 @@ impl HydroModel {
             config.kinematic_viscosity_m2_s,
             &geometry.diameter,
         );
+        if !config.axial_loads {
+            notes.push(
+                "axial loads off: no axial Froude–Krylov, added mass, diffraction or skin friction"
+                    .to_string(),
+            );
+        }
+        if !config.froude_krylov {
+            notes.push("Froude–Krylov force off (diffraction and added mass kept)".to_string());
+        }
+        let froude_krylov = if config.froude_krylov { 1.0 } else { 0.0 };
+        let axial_froude_krylov = if config.axial_loads {
+            froude_krylov
+        } else {
+            0.0
+        };
         let n = geometry.len();
         Ok(Self {
             name: config.name.clone(),
@@ -220,6 +241,8 @@ impl HydroModel {
             added_mass_coefficient,
             axial_added_mass_fraction,
             skin_friction_coefficient,
+            froude_krylov,
+            axial_froude_krylov,
             regularisation: config.drag_regularisation_speed_m_s,
             convective: config.convective_acceleration,
             distribution: config.mass_distribution,
@@ -502,7 +525,7 @@ impl ForceModel for HydroModel {
                         .map(|c| integrals.load[r][c] * self.strips[ends[c]].acceleration[d])
                         .sum();
                     out[ADDED_MASS][dofs[r]] += ca * signs[r] * inertia;
-                    out[FROUDE_KRYLOV][dofs[r]] -= signs[r] * load;
+                    out[FROUDE_KRYLOV][dofs[r]] -= self.froude_krylov * signs[r] * load;
                     out[DIFFRACTION][dofs[r]] -= ca * signs[r] * load;
                 }
             }
@@ -516,7 +539,7 @@ impl ForceModel for HydroModel {
                     .map(|c| integrals.axial[r][c] * self.strips[ends[c]].acceleration[0])
                     .sum();
                 out[ADDED_MASS][axial[r]] += kx * inertia;
-                out[FROUDE_KRYLOV][axial[r]] -= load;
+                out[FROUDE_KRYLOV][axial[r]] -= self.axial_froude_krylov * load;
                 out[DIFFRACTION][axial[r]] -= kx * load;
             }
         }
@@ -552,7 +575,9 @@ impl ForceModel for HydroModel {
         let ca = self.added_mass_coefficient;
         let kx_axial = self.axial_added_mass_fraction;
         if f.kx != 0.0 {
-            // incident-flow loads move with the strips: −(1 + C_a) P G
+            // incident-flow loads move with the strips: −(FK + C_a) P G, FK = 1 (or 0: off)
+            let fk = self.froude_krylov;
+            let fk_axial = self.axial_froude_krylov;
             for (e, integrals) in self.geometry.elements.iter().zip(&self.integrals) {
                 let ends = [e.first, e.second];
                 for (d, slope, sign) in BENDING {
@@ -569,7 +594,7 @@ impl ForceModel for HydroModel {
                                     t.add(
                                         dofs[r],
                                         node * DOFS_PER_NODE + k,
-                                        -f.kx * (1.0 + ca) * signs[r] * p * gk,
+                                        -f.kx * (fk + ca) * signs[r] * p * gk,
                                     );
                                 }
                             }
@@ -591,7 +616,7 @@ impl ForceModel for HydroModel {
                                 t.add(
                                     row,
                                     node * DOFS_PER_NODE + k,
-                                    -f.kx * (1.0 + kx_axial) * p * gk,
+                                    -f.kx * (fk_axial + kx_axial) * p * gk,
                                 );
                             }
                         }
