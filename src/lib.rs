@@ -10,7 +10,7 @@
 //! - [`force`]: the force-model seam and its one sign convention;
 //! - [`system`]: hull DOF plus device DOF, all models coupled;
 //! - [`solver`]: Newmark with Newton–Raphson, the analysis loop and the observer seam;
-//! - [`energy`]: the energy ledger;
+//! - [`energy`]: the energy ledger; [`modal_energy`]: its split into the hull's modes;
 //! - [`linalg`]: banded and dense tangents;
 //! - [`identification`]: damping ratio and frequency of a mode from its free decay;
 //! - [`measured`]: measured gauge records (CSV) and their comparison with a run;
@@ -40,6 +40,7 @@ pub mod internal;
 pub mod linalg;
 pub mod measured;
 pub mod modal;
+pub mod modal_energy;
 pub mod plot;
 pub mod recording;
 pub mod scenario;

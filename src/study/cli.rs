@@ -117,7 +117,7 @@ pub fn table(outcomes: &[&CaseOutcome]) -> String {
         .max(4);
     let mut out = String::new();
     let header = format!(
-        "{:<width$} {:>9} {:>9} {:>9} {:>11} {:>9} {:>10}  {}",
+        "{:<width$} {:>9} {:>9} {:>9} {:>11} {:>9} {:>10} {:>8} {:>8}  {}",
         "case",
         "ζ 2-node",
         "ζ logdec",
@@ -125,7 +125,9 @@ pub fn table(outcomes: &[&CaseOutcome]) -> String {
         "energy kJ",
         "balance",
         "M_mid MN·m",
-        "dissipated, % of the energy given"
+        "dissip %",
+        "whip %",
+        "dissipated, % of the energy given (of it from whipping modes)"
     );
     out.push_str(&header);
     out.push('\n');
@@ -147,12 +149,22 @@ pub fn table(outcomes: &[&CaseOutcome]) -> String {
         } else {
             parts
                 .iter()
-                .map(|(k, v)| format!("{} {:.2}", shorten(k), v))
+                .map(|(k, v)| {
+                    let whip = s.whipping_dissipated_percent.get(*k).copied();
+                    format!(
+                        "{} {:.2} ({})",
+                        shorten(k),
+                        v,
+                        whip.map_or("—".into(), |w| format!("{w:.2}"))
+                    )
+                })
                 .collect::<Vec<_>>()
                 .join(", ")
         };
+        let total: f64 = s.dissipated_percent.values().sum();
+        let whipping: f64 = s.whipping_dissipated_percent.values().sum();
         let mut row = format!(
-            "{:<width$} {:>9} {:>9} {:>9} {:>11.2} {:>9.1e} {:>10.3}  {}",
+            "{:<width$} {:>9} {:>9} {:>9} {:>11.2} {:>9.1e} {:>10.3} {:>8.2} {:>8.2}  {}",
             s.name,
             zeta(s.zeta_2node),
             zeta(find("vertical_2node").and_then(|i| i.zeta_log_decrement)),
@@ -160,6 +172,8 @@ pub fn table(outcomes: &[&CaseOutcome]) -> String {
             (s.work_input_j + s.initial_mechanical_j) / 1e3,
             s.balance_error_relative,
             s.peak_bending_moment_nm / 1e6,
+            total,
+            whipping,
             dissipated
         );
         if s.status != "completed" {
@@ -171,7 +185,9 @@ pub fn table(outcomes: &[&CaseOutcome]) -> String {
     out.push_str(
         "ζ: equivalent damping ratio of the (wet) 2-node mode from its free decay (envelope fit; log decrement beside it; ζ lat: lateral 2-node).\n\
          energy: work done by the loads + initial mechanical energy. balance: ledger balance error over that energy.\n\
-         M_mid: peak vertical bending moment amidships.\n",
+         M_mid: peak vertical bending moment amidships.\n\
+         dissip %: all mechanisms' dissipation in % of that energy; whip %: the part of it taken from the hull's whipping \
+         (vertical and lateral bending) modes, the rest from axial, torsion and rigid motion and the devices' own DOF.\n",
     );
     out
 }
@@ -196,6 +212,7 @@ pub fn table_json(outcomes: &[&CaseOutcome]) -> serde_json::Value {
                     "name": s.name,
                     "zeta_2node": s.zeta_2node,
                     "dissipated_percent": s.dissipated_percent,
+                    "whipping_dissipated_percent": s.whipping_dissipated_percent,
                     "balance_error_relative": s.balance_error_relative,
                     "peak_bending_moment_nm": s.peak_bending_moment_nm,
                 })

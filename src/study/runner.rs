@@ -8,6 +8,7 @@ use crate::damping::ModeRef;
 use crate::force::EnergyRole;
 use crate::identification::{identify_damping, DecaySettings};
 use crate::modal::ModeKind;
+use crate::modal_energy::{ModalEnergyLedger, ModalEnergySplit};
 use crate::recording::{
     ModalCoordinate, ProgressObserver, Recorder, RecordingContext, RecordingSettings, RunDirectory,
 };
@@ -104,6 +105,14 @@ pub struct CaseSummary {
     pub dissipated_j: BTreeMap<String, f64>,
     /// The same in % of the energy given to the structure (work input + initial energy).
     pub dissipated_percent: BTreeMap<String, f64>,
+    /// The part of each mechanism's dissipation taken from the whipping (vertical and lateral
+    /// bending) modes of the hull, in % of the energy given. Dissipative components: their
+    /// absorbed work in those modes; potential ones (hysteresis): their dissipation times the
+    /// whipping share of their absorbed work.
+    pub whipping_dissipated_percent: BTreeMap<String, f64>,
+    /// Every component's absorbed work split into the hull's modes (wet when there is water)
+    /// and their kinds, and the devices' own DOF (see [`crate::modal_energy`]).
+    pub modal_energy: ModalEnergySplit,
     /// Kinetic energy at the end, J.
     pub final_kinetic_j: f64,
     /// Potential energy at the end, J.
@@ -191,6 +200,12 @@ pub fn run_case(
         (Some(m), Some(w)) => (m.clone(), w.clone()),
         _ => (scenario.dry_modes.clone(), hull.mass().to_dense()),
     };
+    let basis = if scenario.wet_modes.is_some() {
+        "wet"
+    } else {
+        "dry"
+    };
+    let mut modal_ledger = ModalEnergyLedger::new(basis, &modes, &mass);
     let projections: Vec<ModalProjection> = IDENTIFIED
         .iter()
         .filter_map(|r| {
@@ -242,7 +257,10 @@ pub fn run_case(
         ProgressObserver::hidden()
     };
     let report = {
-        let mut observers = Observers::new().with(&mut probe).with(&mut progress);
+        let mut observers = Observers::new()
+            .with(&mut probe)
+            .with(&mut modal_ledger)
+            .with(&mut progress);
         if let Some(r) = recorder.as_mut() {
             observers = observers.with(r as &mut dyn Observer);
         }
@@ -310,9 +328,28 @@ pub fn run_case(
             dissipated_j.insert(c.name.clone(), c.dissipated_j);
         }
     }
+    let percent = |v: f64| if given > 0.0 { 100.0 * v / given } else { 0.0 };
     let dissipated_percent = dissipated_j
         .iter()
-        .map(|(k, v)| (k.clone(), if given > 0.0 { 100.0 * v / given } else { 0.0 }))
+        .map(|(k, v)| (k.clone(), percent(*v)))
+        .collect();
+    let modal_energy = modal_ledger.split();
+    let whipping_dissipated_percent = modal_energy
+        .components
+        .iter()
+        .filter_map(|c| {
+            let dissipated = dissipated_j.get(&c.name)?;
+            let whipping = if c.role == EnergyRole::Dissipative {
+                c.per_group_j
+                    .iter()
+                    .filter(|(g, _)| g.is_whipping())
+                    .map(|(_, v)| v)
+                    .sum()
+            } else {
+                c.whipping_fraction.unwrap_or(0.0) * dissipated
+            };
+            Some((c.name.clone(), percent(whipping)))
+        })
         .collect();
     let peak = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let (env_max, env_x) = histories
@@ -339,6 +376,8 @@ pub fn run_case(
         initial_mechanical_j: e.initial_mechanical_j,
         dissipated_j,
         dissipated_percent,
+        whipping_dissipated_percent,
+        modal_energy,
         final_kinetic_j: e.kinetic_j,
         final_potential_j: e.potential_j,
         balance_error_relative: e.balance_error_relative,
