@@ -580,7 +580,8 @@ fn full_newton_converges_quadratically() {
 ///   increment is below tolerance.)
 /// - Hardening spring (10 steps, Δt = 0.1 s): full 42 / 42 / 52, modified 74 / 12 / 84.
 /// - Default submarine with modal damping and four Coulomb joints (200 steps): full
-///   472 / 472 / 672, modified 570 / 54 / 770.
+///   442 / 442 / 642, modified 849 / 33 / 1049. (Were 472 / 472 / 672 and 570 / 54 / 770
+///   with the shear-only beam before the default hull gained rotary inertia, issue 10.)
 #[test]
 fn frozen_solver_counters() {
     let counters = |r: &whipsim::solver::RunReport| {
@@ -629,8 +630,8 @@ fn frozen_solver_counters() {
         counters(&full),
         counters(&modified)
     );
-    assert_eq!(counters(&full), (200, 472, 472, 672));
-    assert_eq!(counters(&modified), (200, 570, 54, 770));
+    assert_eq!(counters(&full), (200, 442, 442, 642));
+    assert_eq!(counters(&modified), (200, 849, 33, 1049));
 }
 
 /// Modified Newton reaches the same answer as full Newton with far fewer factorizations
