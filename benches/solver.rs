@@ -515,7 +515,7 @@ fn bench_kernels(reps: usize) {
             DampingConfig::StiffnessProportional {
                 beta_s: None,
                 zeta: Some(0.02),
-                mode: ModeRef::VERTICAL_2NODE,
+                mode: ModeRef::VERTICAL_2NODE.into(),
             },
         ),
         (
@@ -625,7 +625,7 @@ fn main() {
                 &dry_case(DampingConfig::StiffnessProportional {
                     beta_s: None,
                     zeta: Some(0.02),
-                    mode: ModeRef::VERTICAL_2NODE,
+                    mode: ModeRef::VERTICAL_2NODE.into(),
                 }),
                 2000,
                 reps,

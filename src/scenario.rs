@@ -70,9 +70,9 @@ impl Scenario {
         let dry_modes = dry_modes(&hull)?;
         let mut builder = SystemBuilder::new(hull.dof_names());
         builder.push(Box::new(HullStructure::new(hull.clone())));
-        for (i, d) in config.damping.iter().enumerate() {
-            builder.push(d.build(&format!("damping[{i}]"), &hull, &dry_modes)?);
-        }
+        // the water's models are built first (damping may be anchored at a wet mode) and pushed
+        // after the damping, in the system order hull, damping, hydro, bubble probe
+        let mut water_models: Vec<Box<dyn crate::force::ForceModel>> = Vec::new();
         let mut warnings = Vec::new();
         let mut wet_modes = None;
         let mut bubble_flow = None;
@@ -123,10 +123,21 @@ impl Scenario {
                 &wet_mass,
             )?);
             wet_mass_matrix = Some(wet_mass);
-            builder.push(Box::new(model));
+            water_models.push(Box::new(model));
             if bubble_flow.is_some() {
-                builder.push(Box::new(crate::bubble::BubbleProbe::new(flow)));
+                water_models.push(Box::new(crate::bubble::BubbleProbe::new(flow)));
             }
+        }
+        for (i, d) in config.damping.iter().enumerate() {
+            builder.push(d.build(
+                &format!("damping[{i}]"),
+                &hull,
+                &dry_modes,
+                wet_modes.as_ref(),
+            )?);
+        }
+        for model in water_models {
+            builder.push(model);
         }
         if let Some(internal) = &config.internal {
             let radii: Vec<f64> = hull.node_diameters().iter().map(|d| d / 2.0).collect();

@@ -139,7 +139,7 @@ fn check_zeta(label: &str, measured: f64, target: f64) {
 
 fn build(config: DampingConfig, hull: &Arc<Hull>, modes: &ModalAnalysis) -> Box<dyn ForceModel> {
     config
-        .build("damping[0]", hull, modes)
+        .build("damping[0]", hull, modes, None)
         .expect("the damping config builds")
 }
 
@@ -153,7 +153,7 @@ fn stiffness_proportional_damping_gives_its_target_ratio() {
     let config = DampingConfig::StiffnessProportional {
         beta_s: None,
         zeta: Some(0.02),
-        mode: ModeRef::VERTICAL_2NODE,
+        mode: ModeRef::VERTICAL_2NODE.into(),
     };
     let z2 = measured_zeta(&hull, two, build(config.clone(), &hull, &modes), 6);
     let z3 = measured_zeta(&hull, three, build(config, &hull, &modes), 6);
@@ -184,8 +184,8 @@ fn rayleigh_damping_gives_its_ratio_at_both_anchors_and_damps_rigid_heave() {
     let (hull, modes) = default_hull();
     let config = DampingConfig::Rayleigh {
         zeta: 0.02,
-        mode_a: ModeRef::VERTICAL_2NODE,
-        mode_b: VERTICAL_3NODE,
+        mode_a: ModeRef::VERTICAL_2NODE.into(),
+        mode_b: VERTICAL_3NODE.into(),
     };
     let model = build(config.clone(), &hull, &modes);
     let notes = model.notes();

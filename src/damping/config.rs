@@ -6,6 +6,11 @@
 //! zeta = 0.02
 //!
 //! [[damping]]
+//! kind = "stiffness_proportional"
+//! zeta = 0.015
+//! mode = "wet:vertical_2node"   # anchor at the wet hull's 2-node mode (default: dry)
+//!
+//! [[damping]]
 //! kind = "coulomb"
 //! regularisation = 1e-4
 //! joints = [{ element = 9, motion = "vertical", friction = 2.0e5 }]
@@ -98,14 +103,87 @@ impl<'de> serde::Deserialize<'de> for ModeRef {
     }
 }
 
-fn default_vertical_2node() -> ModeRef {
-    ModeRef::VERTICAL_2NODE
+/// Which eigen-solve an anchor mode is taken from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ModeBasis {
+    /// The dry hull (no added mass). Default, and the only basis without `[hydro]`.
+    #[default]
+    Dry,
+    /// The wet hull (with the hydrodynamic added mass): the frequency the hull whips at in
+    /// water.
+    Wet,
 }
-fn default_vertical_3node() -> ModeRef {
+
+/// An anchor mode of a proportional damping: `vertical_2node` or `dry:vertical_2node` (dry),
+/// `wet:vertical_2node` (wet).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AnchorMode {
+    /// Dry or wet.
+    pub basis: ModeBasis,
+    /// The mode.
+    pub mode: ModeRef,
+}
+
+impl From<ModeRef> for AnchorMode {
+    fn from(mode: ModeRef) -> Self {
+        Self {
+            basis: ModeBasis::Dry,
+            mode,
+        }
+    }
+}
+
+impl std::str::FromStr for AnchorMode {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let (basis, name) = match s.split_once(':') {
+            Some(("wet", name)) => (ModeBasis::Wet, name),
+            Some(("dry", name)) => (ModeBasis::Dry, name),
+            Some((other, _)) => {
+                return Err(format!(
+                    "`{other}:` is not a mode basis: write `wet:{{mode}}` or `dry:{{mode}}`"
+                ))
+            }
+            None => (ModeBasis::Dry, s),
+        };
+        Ok(Self {
+            basis,
+            mode: name.parse()?,
+        })
+    }
+}
+
+impl std::fmt::Display for AnchorMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.basis {
+            ModeBasis::Dry => write!(f, "{}", self.mode),
+            ModeBasis::Wet => write!(f, "wet:{}", self.mode),
+        }
+    }
+}
+
+impl serde::Serialize for AnchorMode {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&self.to_string())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for AnchorMode {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        s.parse().map_err(serde::de::Error::custom)
+    }
+}
+
+fn default_vertical_2node() -> AnchorMode {
+    ModeRef::VERTICAL_2NODE.into()
+}
+fn default_vertical_3node() -> AnchorMode {
     ModeRef {
         kind: ModeKind::Vertical,
         order: 1,
     }
+    .into()
 }
 fn default_max_modal_frequency() -> f64 {
     100.0
@@ -126,20 +204,21 @@ pub enum DampingConfig {
         /// Target damping ratio at `mode`, dimensionless.
         #[serde(default)]
         zeta: Option<f64>,
-        /// Mode at which `zeta` holds. Default `vertical_2node`.
+        /// Mode at which `zeta` holds: `vertical_2node` (dry) or `wet:vertical_2node` (the wet
+        /// hull's). Default `vertical_2node` (dry).
         #[serde(default = "default_vertical_2node")]
-        mode: ModeRef,
+        mode: AnchorMode,
     },
     /// `C = αM + β_R K` with ratio `zeta` at two modes (defaults vertical 2- and 3-node).
     Rayleigh {
         /// Damping ratio at both anchor modes.
         zeta: f64,
-        /// First anchor. Default `vertical_2node`.
+        /// First anchor (`wet:` prefix for the wet hull's mode). Default `vertical_2node` (dry).
         #[serde(default = "default_vertical_2node")]
-        mode_a: ModeRef,
-        /// Second anchor. Default `vertical_3node`.
+        mode_a: AnchorMode,
+        /// Second anchor. Default `vertical_3node` (dry).
         #[serde(default = "default_vertical_3node")]
-        mode_b: ModeRef,
+        mode_b: AnchorMode,
     },
     /// Modal damping of the flexible modes up to `max_frequency_hz` (default 100 Hz).
     Modal {
@@ -247,49 +326,110 @@ impl DampingConfig {
         Ok(())
     }
 
-    /// Builds the force model, using the dry modes for anchors.
+    /// Builds the force model: anchors from the `dry` modes or, named `wet:…`, from the `wet`
+    /// ones (None without water). Proportional models note the resolved coefficients and the ζ
+    /// they give at the anchors' dry and wet frequencies.
     pub fn build(
         &self,
         field: &str,
         hull: &Arc<Hull>,
-        modal: &ModalAnalysis,
+        dry: &ModalAnalysis,
+        wet: Option<&ModalAnalysis>,
     ) -> Result<Box<dyn ForceModel>, ConfigError> {
         self.validate(field, hull)?;
-        let find = |name: &str, r: &ModeRef| {
-            r.find(modal).map(|m| m.frequency_hz).ok_or_else(|| {
+        let find = |name: &str, r: &AnchorMode| {
+            let modal = match r.basis {
+                ModeBasis::Dry => dry,
+                ModeBasis::Wet => wet.ok_or_else(|| {
+                    ConfigError::invalid(
+                        format!("{field}.{name}"),
+                        r,
+                        "a wet anchor needs the water: give [hydro] and [environment]",
+                    )
+                })?,
+            };
+            r.mode.find(modal).map(|m| m.frequency_hz).ok_or_else(|| {
                 ConfigError::invalid(
                     format!("{field}.{name}"),
                     r,
-                    "the dry eigen-solve has no such mode",
+                    format!(
+                        "the {} eigen-solve has no such mode",
+                        match r.basis {
+                            ModeBasis::Dry => "dry",
+                            ModeBasis::Wet => "wet",
+                        }
+                    ),
                 )
             })
+        };
+        // ζ(f) of C = αM + βK at the anchors' dry and wet frequencies, for the notes
+        let zeta_notes = |alpha: f64, beta: f64, anchors: &[&AnchorMode]| -> Vec<String> {
+            let zeta = |f: f64| {
+                let w = 2.0 * std::f64::consts::PI * f;
+                alpha / (2.0 * w) + beta * w / 2.0
+            };
+            anchors
+                .iter()
+                .map(|a| {
+                    let at = |modal: Option<&ModalAnalysis>, label: &str| {
+                        modal
+                            .and_then(|m| a.mode.find(m))
+                            .map(|m| {
+                                format!(
+                                    "{label} {:.4} Hz: ζ = {:.4} %",
+                                    m.frequency_hz,
+                                    100.0 * zeta(m.frequency_hz)
+                                )
+                            })
+                            .unwrap_or_else(|| format!("{label}: no water"))
+                    };
+                    format!(
+                        "{field}: {a} resolved to β = {beta:.6e} s{}; {}, {}",
+                        if alpha != 0.0 {
+                            format!(", α = {alpha:.6e} 1/s")
+                        } else {
+                            String::new()
+                        },
+                        at(Some(dry), "dry"),
+                        at(wet, "wet")
+                    )
+                })
+                .collect()
         };
         Ok(match self {
             DampingConfig::StiffnessProportional { beta_s, zeta, mode } => match (beta_s, zeta) {
                 (Some(b), _) => Box::new(StiffnessProportionalDamping::new(hull.clone(), *b)),
-                (None, Some(z)) => Box::new(StiffnessProportionalDamping::for_target(
-                    hull.clone(),
-                    *z,
-                    find("mode", mode)?,
-                )),
+                (None, Some(z)) => {
+                    let model = StiffnessProportionalDamping::for_target(
+                        hull.clone(),
+                        *z,
+                        find("mode", mode)?,
+                    );
+                    let notes = zeta_notes(0.0, model.beta_s, &[mode]);
+                    Box::new(model.with_notes(notes))
+                }
                 (None, None) => unreachable_config(field)?,
             },
             DampingConfig::Rayleigh {
                 zeta,
                 mode_a,
                 mode_b,
-            } => Box::new(RayleighDamping::from_two_frequencies(
-                hull.clone(),
-                *zeta,
-                find("mode_a", mode_a)?,
-                find("mode_b", mode_b)?,
-            )),
+            } => {
+                let model = RayleighDamping::from_two_frequencies(
+                    hull.clone(),
+                    *zeta,
+                    find("mode_a", mode_a)?,
+                    find("mode_b", mode_b)?,
+                );
+                let notes = zeta_notes(model.alpha_per_s, model.beta_s, &[mode_a, mode_b]);
+                Box::new(model.with_notes(notes))
+            }
             DampingConfig::Modal {
                 zeta,
                 max_frequency_hz,
             } => Box::new(ModalDamping::new(
                 hull,
-                &modal.modes,
+                &dry.modes,
                 *max_frequency_hz,
                 |_| *zeta,
             )),
@@ -299,7 +439,10 @@ impl DampingConfig {
             } => {
                 let f = match reference_frequency_hz {
                     Some(f) => *f,
-                    None => find("reference_frequency_hz", &ModeRef::VERTICAL_2NODE)?,
+                    None => find(
+                        "reference_frequency_hz",
+                        &AnchorMode::from(ModeRef::VERTICAL_2NODE),
+                    )?,
                 };
                 Box::new(StiffnessProportionalDamping::hysteretic(
                     hull.clone(),

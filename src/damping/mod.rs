@@ -8,7 +8,7 @@ mod modal;
 mod proportional;
 mod rayleigh;
 
-pub use config::{DampingConfig, ModeRef};
+pub use config::{AnchorMode, DampingConfig, ModeBasis, ModeRef};
 pub use coulomb::{CoulombFriction, FrictionJoint, JointMotion};
 pub use modal::ModalDamping;
 pub use proportional::StiffnessProportionalDamping;

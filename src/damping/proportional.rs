@@ -65,6 +65,14 @@ impl StiffnessProportionalDamping {
     }
 }
 
+impl StiffnessProportionalDamping {
+    /// Adds notes (the run's notes list them).
+    pub fn with_notes(mut self, notes: Vec<String>) -> Self {
+        self.notes.extend(notes);
+        self
+    }
+}
+
 impl ForceModel for StiffnessProportionalDamping {
     fn name(&self) -> &str {
         &self.name

@@ -43,6 +43,14 @@ impl RayleighDamping {
     }
 }
 
+impl RayleighDamping {
+    /// Adds notes (the run's notes list them).
+    pub fn with_notes(mut self, notes: Vec<String>) -> Self {
+        self.notes.extend(notes);
+        self
+    }
+}
+
 impl ForceModel for RayleighDamping {
     fn name(&self) -> &str {
         "rayleigh_damping"
