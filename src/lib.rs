@@ -11,7 +11,7 @@
 //! - [`system`]: hull DOF plus device DOF, all models coupled;
 //! - [`diagnostics`]: what models and the bubble publish beside their forces (for recording);
 //! - [`solver`]: Newmark with Newton–Raphson, the analysis loop and the observer seam;
-//! - [`energy`]: the energy ledger;
+//! - [`energy`]: the energy ledger; [`modal_energy`]: its split into the hull's modes;
 //! - [`linalg`]: banded and dense tangents;
 //! - [`identification`]: damping ratio and frequency of a mode from its free decay;
 //! - [`measured`]: measured gauge records (CSV) and their comparison with a run;
@@ -42,6 +42,7 @@ pub mod internal;
 pub mod linalg;
 pub mod measured;
 pub mod modal;
+pub mod modal_energy;
 pub mod plot;
 pub mod recording;
 pub mod scenario;

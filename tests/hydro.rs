@@ -210,8 +210,13 @@ fn model_with(
 fn tangents_match_finite_differences_in_a_non_uniform_flow() {
     let flow: Arc<dyn IncidentFlow> = Arc::new(ShearWaveFlow::example());
     let sections = hull(5, 12.0, 8.0);
+    // the Froude–Krylov and axial-load switches too: off, their terms leave residual and tangent
+    let switches = [(true, true), (false, true), (true, false)];
     for distribution in [MassDistribution::Consistent, MassDistribution::Lumped] {
-        for convective in [false, true] {
+        for (convective, (froude_krylov, axial_loads)) in [false, true]
+            .into_iter()
+            .flat_map(|c| switches.map(|s| (c, s)))
+        {
             let config = HydroConfig {
                 mass_distribution: distribution,
                 convective_acceleration: convective,
@@ -219,13 +224,25 @@ fn tangents_match_finite_differences_in_a_non_uniform_flow() {
                 radiation: RadiationConfig::SubmergedCylinder {
                     reference_angular_frequency_rad_s: 1.2,
                 },
+                froude_krylov,
+                axial_loads,
                 ..Default::default()
             };
             let mut model = model_with(config, &sections, flow.clone());
             let (x, v, a) = test_state(5, 1.0);
+            if !axial_loads {
+                let r = residual(&mut model, 0.7, &x, &v, &a);
+                for node in 0..5 {
+                    assert_eq!(
+                        r[hull_dof(node, NodeDof::U)],
+                        0.0,
+                        "axial load at node {node}"
+                    );
+                }
+            }
             let errors = tangent_errors(&mut model, 0.7, &x, &v, &a);
             println!(
-                "{distribution:?} convective={convective}: ∂x {:.2e} ∂v {:.2e} ∂a {:.2e}",
+                "{distribution:?} convective={convective} FK={froude_krylov} axial={axial_loads}: ∂x {:.2e} ∂v {:.2e} ∂a {:.2e}",
                 errors[0], errors[1], errors[2]
             );
             let limit = if convective { 1e-5 } else { 1e-6 };
@@ -1013,7 +1030,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
     )
     .err()
     .expect("refused");
-    assert_eq!(err.field, "density_kg_m3");
+    assert_eq!(err.path, "density_kg_m3");
     assert_eq!(err.value, "-1025");
     println!("{err}");
     let err = make(
@@ -1025,15 +1042,15 @@ fn bad_input_is_refused_with_field_value_and_reason() {
     )
     .err()
     .expect("refused");
-    assert_eq!(err.field, "added_mass.coefficient");
+    assert_eq!(err.path, "added_mass.coefficient");
     let mut bad = sections.clone();
     bad.diameter_m[1] = 0.0;
     let err = make(HydroConfig::default(), &bad).err().expect("refused");
-    assert_eq!(err.field, "diameter_m[1]");
+    assert_eq!(err.path, "diameter_m[1]");
     let mut bad = sections.clone();
     bad.axis_depth_m = 0.4; // top of a 1 m hull above z = 0
     let err = make(HydroConfig::default(), &bad).err().expect("refused");
-    assert_eq!(err.field, "axis_depth_m");
+    assert_eq!(err.path, "axis_depth_m");
     println!("{err}");
     let mut bad = sections.clone();
     bad.axis_depth_m = -3.0;
@@ -1044,7 +1061,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
         make(HydroConfig::default(), &bad)
             .err()
             .expect("refused")
-            .field,
+            .path,
         "node_x_m[2]"
     );
     let err = make(
@@ -1056,7 +1073,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
     )
     .err()
     .expect("refused");
-    assert_eq!(err.field, "drag_regularisation_speed_m_s");
+    assert_eq!(err.path, "drag_regularisation_speed_m_s");
     let err = make(
         HydroConfig {
             radiation: RadiationConfig::SubmergedCylinder {
@@ -1068,7 +1085,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
     )
     .err()
     .expect("refused");
-    assert_eq!(err.field, "radiation.reference_angular_frequency_rad_s");
+    assert_eq!(err.path, "radiation.reference_angular_frequency_rad_s");
     // L/B outside the Lewis table
     let err = make(
         HydroConfig {
@@ -1081,7 +1098,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
     )
     .err()
     .expect("refused");
-    assert_eq!(err.field, "added_mass");
+    assert_eq!(err.path, "added_mass");
     // unknown fields are refused by the deserializer
     let bad_json = r#"{"density_kg_m3": 1025.0, "densty": 1.0}"#;
     assert!(serde_json::from_str::<HydroConfig>(bad_json).is_err());

@@ -9,37 +9,25 @@
 //! y_m = 20.0
 //! water_depth_m = 120.0   # optional rigid sea bed; none = deep water
 //! calibrate = "period"    # or "radius"
+//! energy_retention = 0.4  # fraction η of the bubble's energy kept at each minimum (collapse)
+//! energy_retention_of = "total"  # η of the total energy T + V P_∞ + E_g (images included),
+//!                         # taken from the gas; or "gas": the gas energy alone × η
 //! ```
+//!
+//! With `"total"` the total energy after each minimum is η × the total before. The loss is
+//! taken from the gas (radius, centre and momenta are continuous); a bubble that reaches its
+//! minimum with most of its energy in migration (little drag, `drag_coefficient` ≲ 0.5) can
+//! hold less gas energy than the loss asks for, which is refused
+//! ([`super::BubbleError::RetentionExceedsGas`]); `"gas"` always applies and keeps slightly more
+//! than η of the total (0.407–0.410 for η = 0.4, 50 kg TNT at 100 m, C_D = 2.25).
 
 use super::calibration::CalibrationTarget;
 use super::charge::Charge;
 use super::dynamics::Water;
 use super::flow::FlowOptions;
-use super::history::BubbleHistory;
+use super::history::{BubbleHistory, RetentionOf};
 use super::similitude::SimilitudeConstants;
-
-/// Invalid input: which field, what value, and why.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("invalid {field} = {value}: {reason}")]
-pub struct ConfigError {
-    /// The field, as written in the input (`mass_kg`, `charges[0].density_kg_m3`, …).
-    pub field: String,
-    /// The offending value, as text.
-    pub value: String,
-    /// Why it is refused.
-    pub reason: String,
-}
-
-impl ConfigError {
-    /// An error for `field` holding `value`.
-    pub fn new(field: impl Into<String>, value: impl ToString, reason: impl Into<String>) -> Self {
-        Self {
-            field: field.into(),
-            value: value.to_string(),
-            reason: reason.into(),
-        }
-    }
-}
+use crate::error::{require_finite as finite, require_positive as positive, InvalidField};
 
 /// Which bubble model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -124,8 +112,8 @@ fn default_rtol() -> f64 {
     1e-9
 }
 
-/// Default fraction of the gas energy kept at each minimum: 0.4, so that the second period is
-/// about 0.4^(1/3) ≈ 0.74 of the first (Rayleigh–Willis T ∝ E^(1/3)), inside the 0.7–0.8
+/// Default fraction of the bubble's energy kept at each minimum: 0.4, so that the second
+/// period is about 0.4^(1/3) ≈ 0.74 of the first (Rayleigh–Willis T ∝ E^(1/3)), inside the 0.7–0.8
 /// reported for the second period [physics reference §7, *verify*; the number is ours].
 pub const DEFAULT_ENERGY_RETENTION: f64 = 0.4;
 
@@ -165,9 +153,15 @@ pub struct BubbleConfig {
     /// Migration drag coefficient on π a² (Hicks convention). Default 2.25.
     #[serde(default = "default_drag")]
     pub drag_coefficient: f64,
-    /// Fraction of the gas energy kept at each bubble minimum. Default 0.4.
+    /// Fraction η of the bubble's energy kept at each bubble minimum (a collapse), in (0, 1].
+    /// Default 0.4.
     #[serde(default = "default_retention")]
     pub energy_retention: f64,
+    /// Which energy η applies to: `total` (gas + hydrostatic + kinetic, images included:
+    /// the total energy after the minimum is η × the total before) or `gas` (the gas internal
+    /// energy alone is multiplied by η, the convention before issue 10). Default `total`.
+    #[serde(default)]
+    pub energy_retention_of: RetentionOf,
     /// Calibrate the gas constant to the similitude `period` or `radius`. Default `period`.
     #[serde(default)]
     pub calibrate: CalibrationTarget,
@@ -210,6 +204,7 @@ impl BubbleConfig {
             gas_gamma: default_gamma(),
             drag_coefficient: default_drag(),
             energy_retention: DEFAULT_ENERGY_RETENTION,
+            energy_retention_of: RetentionOf::Total,
             calibrate: CalibrationTarget::Period,
             initial_radius_m: None,
             relative_tolerance: default_rtol(),
@@ -226,7 +221,7 @@ impl BubbleConfig {
     }
 
     /// The charge named by `charge`: user definitions first, then the library.
-    pub fn resolve_charge(&self) -> Result<Charge, ConfigError> {
+    pub fn resolve_charge(&self) -> Result<Charge, InvalidField> {
         let key = |s: &str| -> String {
             s.chars()
                 .filter(|c| c.is_alphanumeric())
@@ -241,7 +236,7 @@ impl BubbleConfig {
         Charge::by_name(&self.charge).ok_or_else(|| {
             let mut names = Charge::library_names();
             names.extend(self.charges.iter().map(|c| c.name.clone()));
-            ConfigError::new(
+            InvalidField::new(
                 "charge",
                 &self.charge,
                 format!("unknown charge; known: {}", names.join(", ")),
@@ -251,7 +246,7 @@ impl BubbleConfig {
 
     /// Checks every field; `hull` (if given) is checked against the free surface, the sea bed
     /// and the charge. Returns the first problem found.
-    pub fn validate(&self, hull: Option<&HullEnvelope>) -> Result<(), ConfigError> {
+    pub fn validate(&self, hull: Option<&HullEnvelope>) -> Result<(), InvalidField> {
         positive("mass_kg", self.mass_kg)?;
         positive("depth_m", self.depth_m)?;
         finite("x_m", self.x_m)?;
@@ -264,7 +259,7 @@ impl BubbleConfig {
         )?;
         let g = self.water.gravity_m_s2;
         if !(g.is_finite() && g >= 0.0) {
-            return Err(ConfigError::new(
+            return Err(InvalidField::new(
                 "water.gravity_m_s2",
                 g,
                 "must be finite and not negative",
@@ -276,7 +271,7 @@ impl BubbleConfig {
         let charge = self.resolve_charge()?;
         let gamma = self.gas_gamma;
         if !(gamma.is_finite() && gamma > 1.0 && gamma <= 5.0 / 3.0) {
-            return Err(ConfigError::new(
+            return Err(InvalidField::new(
                 "gas_gamma",
                 gamma,
                 "the ratio of specific heats must lie in (1, 5/3]",
@@ -284,7 +279,7 @@ impl BubbleConfig {
         }
         let cd = self.drag_coefficient;
         if !(cd.is_finite() && cd >= 0.0) {
-            return Err(ConfigError::new(
+            return Err(InvalidField::new(
                 "drag_coefficient",
                 cd,
                 "must be finite and not negative",
@@ -292,15 +287,15 @@ impl BubbleConfig {
         }
         let eta = self.energy_retention;
         if !(eta.is_finite() && eta > 0.0 && eta <= 1.0) {
-            return Err(ConfigError::new(
+            return Err(InvalidField::new(
                 "energy_retention",
                 eta,
-                "the fraction of gas energy kept per pulse must lie in (0, 1]",
+                "the fraction of energy kept per pulse must lie in (0, 1]",
             ));
         }
         let rtol = self.relative_tolerance;
         if !(rtol.is_finite() && (1e-13..=1e-3).contains(&rtol)) {
-            return Err(ConfigError::new(
+            return Err(InvalidField::new(
                 "relative_tolerance",
                 rtol,
                 "must lie in [1e-13, 1e-3]",
@@ -312,7 +307,7 @@ impl BubbleConfig {
         }
         let similitude = charge.similitude.evaluate(self.mass_kg, self.depth_m);
         if a0 >= 0.5 * similitude.max_radius_m {
-            return Err(ConfigError::new(
+            return Err(InvalidField::new(
                 "initial_radius_m",
                 a0,
                 format!(
@@ -322,7 +317,7 @@ impl BubbleConfig {
             ));
         }
         if a0 >= self.depth_m {
-            return Err(ConfigError::new(
+            return Err(InvalidField::new(
                 "depth_m",
                 self.depth_m,
                 format!("the charge (initial bubble radius {a0:.3} m) is not under water"),
@@ -331,7 +326,7 @@ impl BubbleConfig {
         if let Some(h) = self.water_depth_m {
             positive("water_depth_m", h)?;
             if self.depth_m + a0 >= h {
-                return Err(ConfigError::new(
+                return Err(InvalidField::new(
                     "depth_m",
                     self.depth_m,
                     format!("the charge (radius {a0:.3} m) is at or below the sea bed at {h} m"),
@@ -344,18 +339,18 @@ impl BubbleConfig {
         Ok(())
     }
 
-    fn validate_hull(&self, hull: &HullEnvelope, charge_radius: f64) -> Result<(), ConfigError> {
+    fn validate_hull(&self, hull: &HullEnvelope, charge_radius: f64) -> Result<(), InvalidField> {
         positive("hull.radius_m", hull.radius_m)?;
         finite("hull.axis_depth_m", hull.axis_depth_m)?;
         if !(hull.x_min_m.is_finite() && hull.x_max_m.is_finite() && hull.x_max_m > hull.x_min_m) {
-            return Err(ConfigError::new(
+            return Err(InvalidField::new(
                 "hull.x_max_m",
                 hull.x_max_m,
                 format!("the hull must extend forward of x_min_m = {}", hull.x_min_m),
             ));
         }
         if hull.axis_depth_m - hull.radius_m <= 0.0 {
-            return Err(ConfigError::new(
+            return Err(InvalidField::new(
                 "hull.axis_depth_m",
                 hull.axis_depth_m,
                 format!(
@@ -367,7 +362,7 @@ impl BubbleConfig {
         }
         if let Some(h) = self.water_depth_m {
             if hull.axis_depth_m + hull.radius_m >= h {
-                return Err(ConfigError::new(
+                return Err(InvalidField::new(
                     "hull.axis_depth_m",
                     hull.axis_depth_m,
                     format!("the hull reaches the sea bed at {h} m"),
@@ -377,8 +372,8 @@ impl BubbleConfig {
         let p = self.charge_position_m();
         let distance = hull.distance_to_axis_m(p);
         if distance <= hull.radius_m + charge_radius {
-            return Err(ConfigError::new(
-                "charge position (x_m, y_m, depth_m)",
+            return Err(InvalidField::new(
+                "(x_m, y_m, depth_m)",
                 format!("({}, {}, {})", self.x_m, self.y_m, self.depth_m),
                 format!(
                     "the charge (radius {charge_radius:.3} m) is inside or touching the hull: \
@@ -397,27 +392,7 @@ impl BubbleConfig {
     }
 }
 
-fn finite(field: &str, v: f64) -> Result<(), ConfigError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(ConfigError::new(field, v, "must be a finite number"))
-    }
-}
-
-fn positive(field: &str, v: f64) -> Result<(), ConfigError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(ConfigError::new(
-            field,
-            v,
-            "must be a positive finite number",
-        ))
-    }
-}
-
-fn charge_from_definition(i: usize, def: &ChargeDefinition) -> Result<Charge, ConfigError> {
+fn charge_from_definition(i: usize, def: &ChargeDefinition) -> Result<Charge, InvalidField> {
     let field = |f: &str| format!("charges[{i}].{f}");
     positive(&field("density_kg_m3"), def.density_kg_m3)?;
     match (
@@ -445,7 +420,7 @@ fn charge_from_definition(i: usize, def: &ChargeDefinition) -> Result<Charge, Co
                 f,
             ))
         }
-        _ => Err(ConfigError::new(
+        _ => Err(InvalidField::new(
             field("name"),
             &def.name,
             "give either both period_constant and radius_constant, or tnt_equivalence",
@@ -501,7 +476,7 @@ pub const RECOMMENDED_STEPS_PER_PULSE: f64 = 10.0;
 pub fn check_time_step(
     history: &BubbleHistory,
     time_step_s: f64,
-) -> Result<Option<TimeStepFinding>, ConfigError> {
+) -> Result<Option<TimeStepFinding>, InvalidField> {
     positive("time_step_s", time_step_s)?;
     let narrowest = history
         .minima()
@@ -522,7 +497,7 @@ pub fn check_time_step(
         recommended_time_step_s: width / RECOMMENDED_STEPS_PER_PULSE,
     };
     if finding.steps_per_pulse < MINIMUM_STEPS_PER_PULSE {
-        Err(ConfigError::new(
+        Err(InvalidField::new(
             "time_step_s",
             time_step_s,
             format!("too coarse to resolve the bubble: {finding}"),

@@ -44,13 +44,14 @@ pub mod similitude;
 pub use calibration::{Calibration, CalibrationTarget};
 pub use charge::Charge;
 pub use config::{
-    check_time_step, hull_clearance, BubbleConfig, BubbleModelKind, ConfigError, HullEnvelope,
-    TimeStepFinding,
+    check_time_step, hull_clearance, BubbleConfig, BubbleModelKind, HullEnvelope, TimeStepFinding,
 };
 pub use dynamics::{Boundary, BoundaryKind, BubbleDynamics, Water};
 pub use error::BubbleError;
 pub use flow::{BubbleFlow, BubbleKinematics, FlowOptions};
-pub use history::{BubbleHistory, BubbleModel, BubbleState, InitialState, StopRule, Termination};
+pub use history::{
+    BubbleHistory, BubbleModel, BubbleState, InitialState, RetentionOf, StopRule, Termination,
+};
 pub use report::{bubble_report, render_text, BubbleReport};
 pub use setup::PreparedBubble;
 pub use similitude::{Similitude, SimilitudeConstants};

@@ -1,6 +1,8 @@
 //! Configuration of the hydrodynamic model, with validation (field, value, reason).
 
-use super::HydroError;
+use crate::error::{
+    require_non_negative as non_negative, require_positive as positive, InvalidField,
+};
 use serde::{Deserialize, Serialize};
 
 /// How the inertia terms (added mass, Froude–Krylov, diffraction) are distributed over the hull.
@@ -145,6 +147,20 @@ pub struct HydroConfig {
     /// Distribution of the inertia terms. Default consistent.
     #[serde(default)]
     pub mass_distribution: MassDistribution,
+    /// Include the Froude–Krylov force (the incident-flow pressure gradient, ρA u̇) on the
+    /// strips, normal and axial. Default true; false keeps diffraction (C_a ρA u̇) and added mass.
+    #[serde(default = "default_true")]
+    pub froude_krylov: bool,
+    /// Include every axial hydrodynamic load: axial Froude–Krylov, axial added mass and
+    /// diffraction, and skin friction. Default true; false leaves the hull's axial motion to the
+    /// structure (its axial work otherwise appears in the damping budget as energy of the axial
+    /// modes, see the per-mode ledger).
+    #[serde(default = "default_true")]
+    pub axial_loads: bool,
+}
+
+fn default_true() -> bool {
+    true
 }
 
 fn one() -> f64 {
@@ -188,46 +204,36 @@ impl Default for HydroConfig {
             radiation: RadiationConfig::default(),
             convective_acceleration: false,
             mass_distribution: MassDistribution::default(),
+            froude_krylov: true,
+            axial_loads: true,
         }
-    }
-}
-
-fn positive(field: &str, value: f64) -> Result<(), HydroError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(HydroError::new(field, value, "must be a finite number > 0"))
-    }
-}
-
-fn non_negative(field: &str, value: f64) -> Result<(), HydroError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(HydroError::new(field, value, "must be a finite number ≥ 0"))
     }
 }
 
 impl HydroConfig {
     /// Checks every field; the first offence is reported with its field, value and reason.
-    pub fn validate(&self) -> Result<(), HydroError> {
+    pub fn validate(&self) -> Result<(), InvalidField> {
         if self.name.trim().is_empty() {
-            return Err(HydroError::new("name", "\"\"", "must not be empty"));
+            return Err(InvalidField::new("name", "\"\"", "must not be empty"));
         }
         positive("density_kg_m3", self.density_kg_m3)?;
         positive("kinematic_viscosity_m2_s", self.kinematic_viscosity_m2_s)?;
         positive("gravity_m_s2", self.gravity_m_s2)?;
         match self.added_mass {
             AddedMassConfig::Constant { coefficient } => {
-                non_negative("added_mass.coefficient", coefficient)?
+                non_negative("added_mass.coefficient", coefficient)?;
             }
             AddedMassConfig::Lewis3d {
                 sectional_coefficient,
-            } => non_negative("added_mass.sectional_coefficient", sectional_coefficient)?,
+            } => {
+                non_negative("added_mass.sectional_coefficient", sectional_coefficient)?;
+            }
         }
         match self.drag {
             DragConfig::Off => {}
-            DragConfig::Constant { coefficient } => non_negative("drag.coefficient", coefficient)?,
+            DragConfig::Constant { coefficient } => {
+                non_negative("drag.coefficient", coefficient)?;
+            }
             DragConfig::Oscillatory {
                 reference_period_s,
                 steady_drag_coefficient,

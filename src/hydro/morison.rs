@@ -6,8 +6,8 @@ use super::config::{AddedMassConfig, DragConfig, HydroConfig, MassDistribution, 
 use super::radiation::{depth_attenuation, submerged_cylinder_damping};
 use super::regime::{DragLaw, RegimeTracker, StripRegime};
 use super::strip::{ElementIntegrals, HullSections, StripGeometry};
-use super::HydroError;
 use crate::dof::{hull_dof, NodeDof, SparsityPattern, DOFS_PER_NODE};
+use crate::error::InvalidField;
 use crate::flow::{FlowSample, IncidentFlow};
 use crate::force::{ComponentSpec, EnergyRole, ForceModel, Kinematics, ModelError, TangentFactors};
 use crate::linalg::TangentSink;
@@ -52,6 +52,10 @@ pub struct HydroModel {
     added_mass_coefficient: f64,
     axial_added_mass_fraction: f64,
     skin_friction_coefficient: f64,
+    /// Froude–Krylov factor on the normal loads: 1 on, 0 off (`froude_krylov`).
+    froude_krylov: f64,
+    /// Froude–Krylov factor on the axial load: 0 when FK or the axial loads are off.
+    axial_froude_krylov: f64,
     regularisation: f64,
     convective: bool,
     distribution: MassDistribution,
@@ -71,7 +75,7 @@ impl HydroModel {
         config: &HydroConfig,
         hull: &HullSections,
         flow: Arc<dyn IncidentFlow>,
-    ) -> Result<Self, HydroError> {
+    ) -> Result<Self, InvalidField> {
         config.validate()?;
         let geometry = StripGeometry::new(hull)?;
         let rho = config.density_kg_m3;
@@ -86,7 +90,7 @@ impl HydroModel {
             } => {
                 let ratio = length / d_max;
                 let j = lewis_j_factor(ratio).map_err(|e| {
-                    HydroError::new(
+                    InvalidField::new(
                         "added_mass",
                         format!("lewis3d at L/B = {ratio:.3}"),
                         e.reason,
@@ -101,11 +105,12 @@ impl HydroModel {
         };
 
         let axial_added_mass_fraction = match config.axial_added_mass_fraction {
+            _ if !config.axial_loads => 0.0,
             Some(k) => k,
             None => {
                 let ratio = length / d_max;
                 if ratio <= 1.0 {
-                    return Err(HydroError::new(
+                    return Err(InvalidField::new(
                         "axial_added_mass_fraction",
                         "default (Lamb spheroid)",
                         format!(
@@ -123,12 +128,13 @@ impl HydroModel {
         };
 
         let skin_friction_coefficient = match config.skin_friction_coefficient {
+            _ if !config.axial_loads => 0.0,
             Some(c) => c,
             None => {
                 let reynolds = config.skin_friction_reference_speed_m_s * length
                     / config.kinematic_viscosity_m2_s;
                 if reynolds <= 1.0e3 {
-                    return Err(HydroError::new(
+                    return Err(InvalidField::new(
                         "skin_friction_reference_speed_m_s",
                         config.skin_friction_reference_speed_m_s,
                         format!(
@@ -211,6 +217,21 @@ impl HydroModel {
             config.kinematic_viscosity_m2_s,
             &geometry.diameter,
         );
+        if !config.axial_loads {
+            notes.push(
+                "axial loads off: no axial Froude–Krylov, added mass, diffraction or skin friction"
+                    .to_string(),
+            );
+        }
+        if !config.froude_krylov {
+            notes.push("Froude–Krylov force off (diffraction and added mass kept)".to_string());
+        }
+        let froude_krylov = if config.froude_krylov { 1.0 } else { 0.0 };
+        let axial_froude_krylov = if config.axial_loads {
+            froude_krylov
+        } else {
+            0.0
+        };
         let n = geometry.len();
         Ok(Self {
             name: config.name.clone(),
@@ -220,6 +241,8 @@ impl HydroModel {
             added_mass_coefficient,
             axial_added_mass_fraction,
             skin_friction_coefficient,
+            froude_krylov,
+            axial_froude_krylov,
             regularisation: config.drag_regularisation_speed_m_s,
             convective: config.convective_acceleration,
             distribution: config.mass_distribution,
@@ -300,10 +323,10 @@ impl HydroModel {
 
     /// The added-mass matrix M_a on `n_dofs` global DOF (≥ 6 × strips), kg / kg·m / kg·m²: add
     /// it to the hull mass matrix for wet modes. It is exactly ∂r/∂a of this model.
-    pub fn added_mass_matrix(&self, n_dofs: usize) -> Result<DMatrix<f64>, HydroError> {
+    pub fn added_mass_matrix(&self, n_dofs: usize) -> Result<DMatrix<f64>, InvalidField> {
         let needed = DOFS_PER_NODE * self.geometry.len();
         if n_dofs < needed {
-            return Err(HydroError::new(
+            return Err(InvalidField::new(
                 "n_dofs",
                 n_dofs,
                 format!(
@@ -502,7 +525,7 @@ impl ForceModel for HydroModel {
                         .map(|c| integrals.load[r][c] * self.strips[ends[c]].acceleration[d])
                         .sum();
                     out[ADDED_MASS][dofs[r]] += ca * signs[r] * inertia;
-                    out[FROUDE_KRYLOV][dofs[r]] -= signs[r] * load;
+                    out[FROUDE_KRYLOV][dofs[r]] -= self.froude_krylov * signs[r] * load;
                     out[DIFFRACTION][dofs[r]] -= ca * signs[r] * load;
                 }
             }
@@ -516,7 +539,7 @@ impl ForceModel for HydroModel {
                     .map(|c| integrals.axial[r][c] * self.strips[ends[c]].acceleration[0])
                     .sum();
                 out[ADDED_MASS][axial[r]] += kx * inertia;
-                out[FROUDE_KRYLOV][axial[r]] -= load;
+                out[FROUDE_KRYLOV][axial[r]] -= self.axial_froude_krylov * load;
                 out[DIFFRACTION][axial[r]] -= kx * load;
             }
         }
@@ -552,7 +575,9 @@ impl ForceModel for HydroModel {
         let ca = self.added_mass_coefficient;
         let kx_axial = self.axial_added_mass_fraction;
         if f.kx != 0.0 {
-            // incident-flow loads move with the strips: −(1 + C_a) P G
+            // incident-flow loads move with the strips: −(FK + C_a) P G, FK = 1 (or 0: off)
+            let fk = self.froude_krylov;
+            let fk_axial = self.axial_froude_krylov;
             for (e, integrals) in self.geometry.elements.iter().zip(&self.integrals) {
                 let ends = [e.first, e.second];
                 for (d, slope, sign) in BENDING {
@@ -569,7 +594,7 @@ impl ForceModel for HydroModel {
                                     t.add(
                                         dofs[r],
                                         node * DOFS_PER_NODE + k,
-                                        -f.kx * (1.0 + ca) * signs[r] * p * gk,
+                                        -f.kx * (fk + ca) * signs[r] * p * gk,
                                     );
                                 }
                             }
@@ -591,7 +616,7 @@ impl ForceModel for HydroModel {
                                 t.add(
                                     row,
                                     node * DOFS_PER_NODE + k,
-                                    -f.kx * (1.0 + kx_axial) * p * gk,
+                                    -f.kx * (fk_axial + kx_axial) * p * gk,
                                 );
                             }
                         }

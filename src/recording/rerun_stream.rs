@@ -6,6 +6,7 @@
 //! `newton_iteration` (sequence, continuous across steps).
 
 use super::RecordingError;
+use crate::error::InvalidField;
 use rerun::{RecordingStream, RecordingStreamBuilder};
 use std::path::Path;
 
@@ -97,10 +98,8 @@ fn viewer_listening(url: &str) -> Result<(), RecordingError> {
         .nth(1)
         .and_then(|rest| rest.split('/').next())
         .unwrap_or("");
-    let refuse = |reason: String| RecordingError::InvalidSetting {
-        field: "connect",
-        value: url.to_string(),
-        reason,
+    let refuse = |reason: String| {
+        RecordingError::InvalidSetting(InvalidField::new("recording.connect", url, reason))
     };
     let addresses: Vec<std::net::SocketAddr> = authority
         .to_socket_addrs()

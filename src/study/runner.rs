@@ -8,6 +8,7 @@ use crate::damping::ModeRef;
 use crate::force::EnergyRole;
 use crate::identification::{identify_damping, DecaySettings};
 use crate::modal::ModeKind;
+use crate::modal_energy::{ModalEnergyLedger, ModalEnergySplit};
 use crate::recording::{
     ModalCoordinate, ProgressObserver, Recorder, RecordingContext, RecordingSettings, RunDirectory,
 };
@@ -104,6 +105,14 @@ pub struct CaseSummary {
     pub dissipated_j: BTreeMap<String, f64>,
     /// The same in % of the energy given to the structure (work input + initial energy).
     pub dissipated_percent: BTreeMap<String, f64>,
+    /// The part of each mechanism's dissipation taken from the whipping (vertical and lateral
+    /// bending) modes of the hull, in % of the energy given. Dissipative components: their
+    /// absorbed work in those modes; potential ones (hysteresis): their dissipation times the
+    /// whipping share of their absorbed work.
+    pub whipping_dissipated_percent: BTreeMap<String, f64>,
+    /// Every component's absorbed work split into the hull's modes (wet when there is water)
+    /// and their kinds, and the devices' own DOF (see [`crate::modal_energy`]).
+    pub modal_energy: ModalEnergySplit,
     /// Kinetic energy at the end, J.
     pub final_kinetic_j: f64,
     /// Potential energy at the end, J.
@@ -184,6 +193,7 @@ pub fn run_case(
     let resolved = config.to_toml();
     let steps = config.solver.steps();
     let scenario = Scenario::build(config)
+        .map_err(|e: SetupError| case.locate_setup_error(e))
         .map_err(|e: SetupError| anyhow::anyhow!("case `{}`: {e}", case.name))?;
     let hull = scenario.hull.clone();
     let total = scenario.system.dimension();
@@ -191,6 +201,12 @@ pub fn run_case(
         (Some(m), Some(w)) => (m.clone(), w.clone()),
         _ => (scenario.dry_modes.clone(), hull.mass().to_dense()),
     };
+    let basis = if scenario.wet_modes.is_some() {
+        "wet"
+    } else {
+        "dry"
+    };
+    let mut modal_ledger = ModalEnergyLedger::new(basis, &modes, &mass);
     let projections: Vec<ModalCoordinate> = IDENTIFIED
         .iter()
         .filter_map(|r| {
@@ -249,6 +265,7 @@ pub fn run_case(
     let report = {
         let mut observers = Observers::new()
             .with(&mut recorder as &mut dyn Observer)
+            .with(&mut modal_ledger)
             .with(&mut progress);
         analysis.run(steps, &mut observers)
     };
@@ -315,9 +332,28 @@ pub fn run_case(
             dissipated_j.insert(c.name.clone(), c.dissipated_j);
         }
     }
+    let percent = |v: f64| if given > 0.0 { 100.0 * v / given } else { 0.0 };
     let dissipated_percent = dissipated_j
         .iter()
-        .map(|(k, v)| (k.clone(), if given > 0.0 { 100.0 * v / given } else { 0.0 }))
+        .map(|(k, v)| (k.clone(), percent(*v)))
+        .collect();
+    let modal_energy = modal_ledger.split();
+    let whipping_dissipated_percent = modal_energy
+        .components
+        .iter()
+        .filter_map(|c| {
+            let dissipated = dissipated_j.get(&c.name)?;
+            let whipping = if c.role == EnergyRole::Dissipative {
+                c.per_group_j
+                    .iter()
+                    .filter(|(g, _)| g.is_whipping())
+                    .map(|(_, v)| v)
+                    .sum()
+            } else {
+                c.whipping_fraction.unwrap_or(0.0) * dissipated
+            };
+            Some((c.name.clone(), percent(whipping)))
+        })
         .collect();
     let peak = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let (env_max, env_x) = histories
@@ -344,6 +380,8 @@ pub fn run_case(
         initial_mechanical_j: e.initial_mechanical_j,
         dissipated_j,
         dissipated_percent,
+        whipping_dissipated_percent,
+        modal_energy,
         final_kinetic_j: e.kinetic_j,
         final_potential_j: e.potential_j,
         balance_error_relative: e.balance_error_relative,
