@@ -230,6 +230,13 @@ pub fn run_case(
         .map_err(|e| anyhow::anyhow!("case `{}`: {e}", case.name))?;
     analysis.set_stop_flag(stop);
 
+    // the hull axis in the world frame (z = 0 at the free surface), so the bubble is drawn
+    // where it is relative to the hull
+    let axis_z = case
+        .config
+        .environment
+        .as_ref()
+        .map_or(0.0, |e| -e.hull_axis_depth_m);
     let probe = StudyProbe::new(
         &hull,
         projections.iter().map(|p| p.name.clone()).collect(),
@@ -239,7 +246,7 @@ pub fn run_case(
     let section_hull = hull.clone();
     let context = RecordingContext::new(format!("{study}-{}", case.name), run_id.to_string())
         .with_config(resolved.clone())
-        .with_hull(hull.node_x().iter().map(|&x| [x, 0.0, 0.0]).collect())
+        .with_hull(hull.node_x().iter().map(|&x| [x, 0.0, axis_z]).collect())
         .with_section_loads(Box::new(move |x: &[f64]| section_hull.section_loads(x)));
     let context = projections
         .iter()
