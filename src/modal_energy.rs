@@ -111,7 +111,9 @@ pub struct ComponentModalEnergy {
     pub per_group_j: BTreeMap<ModeGroup, f64>,
     /// Absorbed work per mode (basis order, see [`ModalEnergySplit::modes`]), J.
     pub per_mode_j: Vec<f64>,
-    /// Whipping share: (vertical + lateral) / total, dimensionless (None for zero total).
+    /// Whipping share of the work on the hull's DOF: (vertical + lateral) / (total − devices),
+    /// dimensionless (None when no work is done on the hull). For a device this says from which
+    /// hull modes the energy it takes comes.
     pub whipping_fraction: Option<f64>,
 }
 
@@ -292,13 +294,14 @@ impl ModalEnergyLedger {
                     .filter(|(g, _)| g.is_whipping())
                     .map(|(_, v)| v)
                     .sum();
+                let on_hull = total - self.device_work[c];
                 ComponentModalEnergy {
                     name: self.names.get(c).cloned().unwrap_or_default(),
                     role: self.roles.get(c).copied().unwrap_or(EnergyRole::Load),
                     total_j: total,
                     per_group_j: per_group,
                     per_mode_j: w.iter().copied().collect(),
-                    whipping_fraction: (total != 0.0).then(|| whipping / total),
+                    whipping_fraction: (on_hull != 0.0).then(|| whipping / on_hull),
                 }
             })
             .collect();

@@ -169,6 +169,32 @@ pub fn write_figures(
         let path = figures.join("damping_budget.svg");
         chart.size(width, 560.0).write_svg(&path)?;
         written.push(path);
+        // the whipping share: all dissipation beside the part taken from the vertical and
+        // lateral bending modes (the rest is axial, torsion, rigid motion and devices' DOF)
+        let total: Vec<f64> = outcomes
+            .iter()
+            .map(|o| o.summary.dissipated_percent.values().sum::<f64>().max(0.0))
+            .collect();
+        let whipping: Vec<f64> = outcomes
+            .iter()
+            .map(|o| {
+                o.summary
+                    .whipping_dissipated_percent
+                    .values()
+                    .sum::<f64>()
+                    .max(0.0)
+            })
+            .collect();
+        let chart = BarChart::new(format!(
+            "{study}: energy dissipated, all modes and whipping (vertical + lateral bending) modes"
+        ))
+        .y_label("% of the energy given to the hull")
+        .categories(&names)
+        .series("all modes", &total)
+        .series("whipping modes", &whipping);
+        let path = figures.join("damping_budget_whipping.svg");
+        chart.size(width, 560.0).write_svg(&path)?;
+        written.push(path);
     }
     Ok(written)
 }
