@@ -1029,7 +1029,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
     )
     .err()
     .expect("refused");
-    assert_eq!(err.field, "density_kg_m3");
+    assert_eq!(err.path, "density_kg_m3");
     assert_eq!(err.value, "-1025");
     println!("{err}");
     let err = make(
@@ -1041,15 +1041,15 @@ fn bad_input_is_refused_with_field_value_and_reason() {
     )
     .err()
     .expect("refused");
-    assert_eq!(err.field, "added_mass.coefficient");
+    assert_eq!(err.path, "added_mass.coefficient");
     let mut bad = sections.clone();
     bad.diameter_m[1] = 0.0;
     let err = make(HydroConfig::default(), &bad).err().expect("refused");
-    assert_eq!(err.field, "diameter_m[1]");
+    assert_eq!(err.path, "diameter_m[1]");
     let mut bad = sections.clone();
     bad.axis_depth_m = 0.4; // top of a 1 m hull above z = 0
     let err = make(HydroConfig::default(), &bad).err().expect("refused");
-    assert_eq!(err.field, "axis_depth_m");
+    assert_eq!(err.path, "axis_depth_m");
     println!("{err}");
     let mut bad = sections.clone();
     bad.axis_depth_m = -3.0;
@@ -1060,7 +1060,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
         make(HydroConfig::default(), &bad)
             .err()
             .expect("refused")
-            .field,
+            .path,
         "node_x_m[2]"
     );
     let err = make(
@@ -1072,7 +1072,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
     )
     .err()
     .expect("refused");
-    assert_eq!(err.field, "drag_regularisation_speed_m_s");
+    assert_eq!(err.path, "drag_regularisation_speed_m_s");
     let err = make(
         HydroConfig {
             radiation: RadiationConfig::SubmergedCylinder {
@@ -1084,7 +1084,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
     )
     .err()
     .expect("refused");
-    assert_eq!(err.field, "radiation.reference_angular_frequency_rad_s");
+    assert_eq!(err.path, "radiation.reference_angular_frequency_rad_s");
     // L/B outside the Lewis table
     let err = make(
         HydroConfig {
@@ -1097,7 +1097,7 @@ fn bad_input_is_refused_with_field_value_and_reason() {
     )
     .err()
     .expect("refused");
-    assert_eq!(err.field, "added_mass");
+    assert_eq!(err.path, "added_mass");
     // unknown fields are refused by the deserializer
     let bad_json = r#"{"density_kg_m3": 1025.0, "densty": 1.0}"#;
     assert!(serde_json::from_str::<HydroConfig>(bad_json).is_err());
