@@ -51,10 +51,13 @@ enum Command {
     /// history in brief (each maximum and minimum, migration per pulse, venting).
     ///
     /// At each bubble minimum (a collapse) the bubble keeps the fraction `--retention` of its
-    /// energy: with `--retention-of total` (the default) of its total energy, gas + hydrostatic
-    /// + liquid kinetic (images included), so that the total after the minimum is η × the total
-    /// before; with `--retention-of gas` of its gas internal energy alone (the convention
-    /// before issue 10, which keeps slightly less of the total).
+    /// energy: with `--retention-of total` (the default) of its total energy (gas, hydrostatic
+    /// and liquid kinetic, images included), so that the total after the minimum is η × the
+    /// total before, the loss taken from the gas; with `--retention-of gas` of its gas
+    /// internal energy alone (the convention before issue 10, which keeps slightly more than η
+    /// of the total). A bubble with little drag reaches its minimum with most of its energy in
+    /// migration; when the gas holds less than the total loss asks for, `total` is refused
+    /// with the numbers and `gas` still applies.
     ///
     /// With `--config FILE` the bubble is that run config's `[bubble]` section (or a study
     /// file's `[base.bubble]`); `--charge`,

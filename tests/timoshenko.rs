@@ -5,6 +5,9 @@
 //! Math. 6, 186–222), the convergence of the element with the mesh, and the size of what the
 //! shear-only beam (no rotary inertia) misses.
 
+// index loops read like the matrix algebra they implement
+#![allow(clippy::needless_range_loop)]
+
 use std::f64::consts::PI;
 use whipsim::hull::{BeamTheory, Hull, HullConfig, MassFormulation, UniformHull};
 use whipsim::modal::ModeKind;

@@ -218,6 +218,8 @@ impl BeamElement {
 }
 
 #[cfg(test)]
+// index loops read like the matrix algebra they implement
+#[allow(clippy::needless_range_loop)]
 mod tests {
     use super::*;
 
