@@ -128,3 +128,77 @@ fn modal_damping_of_a_single_mode_books_all_work_to_that_mode() {
     let all = outcome.summary.dissipated_percent["modal_damping/viscous"];
     assert!((whip / all - 1.0).abs() < 1e-9, "{whip} vs {all}");
 }
+
+/// The axial hydrodynamic loads drive the axial DOF of a straight hull, decoupled from bending
+/// but for the strips sampling the bubble flow at their axially displaced positions (a 5e-5
+/// effect here). Switching them off (`[hydro] axial_loads = false`) must therefore leave the
+/// whipping part of every mechanism unchanged to that level — a leak of axial work into the
+/// whipping split would be of the order of the axial work itself (comparable to the whipping
+/// energy) — while the axial work vanishes.
+#[test]
+fn axial_loads_off_leaves_the_whipping_split_unchanged() {
+    let path = format!("{}/studies/bubble_pulse.toml", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).expect("study file");
+    let file = StudyFile::from_toml(&text, &path).expect("parses");
+    let mut case = file
+        .cases()
+        .expect("cases")
+        .into_iter()
+        .find(|c| c.name == "hull_modal")
+        .expect("the hull_modal case");
+    case.config.solver.duration_s = 0.6;
+    let stop = Arc::new(AtomicBool::new(false));
+    let run = |case: &whipsim::study::Case| {
+        run_case(
+            "bubble_pulse",
+            "none",
+            &file.study,
+            case,
+            &options(),
+            stop.clone(),
+        )
+        .expect("runs")
+    };
+    let with_axial = run(&case);
+    if let Some(h) = case.config.hydro.as_mut() {
+        h.axial_loads = false;
+    }
+    let without = run(&case);
+    let whip = |o: &CaseOutcome, name: &str| {
+        let c = o
+            .summary
+            .modal_energy
+            .components
+            .iter()
+            .find(|c| c.name == name)
+            .expect("component");
+        let w: f64 = c
+            .per_group_j
+            .iter()
+            .filter(|(g, _)| g.is_whipping())
+            .map(|(_, v)| v)
+            .sum();
+        (w, c.per_group_j[&ModeGroup::Axial])
+    };
+    for name in [
+        "modal_damping/viscous",
+        "hydro/froude_krylov",
+        "hydro/added_mass",
+    ] {
+        let (w_on, axial_on) = whip(&with_axial, name);
+        let (w_off, axial_off) = whip(&without, name);
+        println!("{name}: whipping {w_on:.6e} J → {w_off:.6e} J, axial {axial_on:.4e} J → {axial_off:.4e} J");
+        assert!(
+            (w_on - w_off).abs() <= 1e-3 * w_on.abs().max(1.0),
+            "{name}: {w_on} vs {w_off}"
+        );
+        if name != "modal_damping/viscous" {
+            assert_eq!(axial_off, 0.0, "{name}");
+        }
+    }
+    let (_, axial_input) = whip(&with_axial, "hydro/froude_krylov");
+    assert!(
+        axial_input.abs() > 1e3,
+        "the axial FK work is real: {axial_input}"
+    );
+}
