@@ -123,6 +123,27 @@ impl SolverConfig {
                 "at least one Newton iteration is needed",
             ));
         }
+        require_non_negative(
+            "solver.newton.reference_displacement_m",
+            n.reference_displacement_m,
+        )?;
+        if n.max_reuse_iterations > n.max_iterations {
+            return Err(ConfigError::invalid(
+                "solver.newton.max_reuse_iterations",
+                n.max_reuse_iterations,
+                format!(
+                    "must be at most max_iterations ({}): no step takes more solves",
+                    n.max_iterations
+                ),
+            ));
+        }
+        if !(1..=1000).contains(&n.flight_recorder_steps) {
+            return Err(ConfigError::invalid(
+                "solver.newton.flight_recorder_steps",
+                n.flight_recorder_steps,
+                "must be 1 … 1000 (steps of residual vectors kept for a failure)",
+            ));
+        }
         if n.residual_tolerance == 0.0 && n.increment_tolerance == 0.0 {
             return Err(ConfigError::invalid(
                 "solver.newton.residual_tolerance",

@@ -75,8 +75,8 @@ impl Observer for Capture {
         self.iterations.push((
             e.step,
             e.global_iteration,
-            e.residual_norm,
-            e.increment_norm,
+            e.residual_norm_inf,
+            e.increment_norm_inf,
             e.residual.map(<[f64]>::to_vec),
         ));
         Ok(())

@@ -581,6 +581,11 @@ fn full_newton_converges_quadratically() {
 /// - Hardening spring (10 steps, Δt = 0.1 s): full 42 / 42 / 52, modified 74 / 12 / 84.
 /// - Default submarine with modal damping and four Coulomb joints (200 steps): full
 ///   472 / 472 / 672, modified 570 / 54 / 770.
+///
+/// None of these moved when the step was split into named parts with a pluggable convergence
+/// test, the model's force floor F₀ was added (these cases' force scales are far above it),
+/// and line-search halvings became a count inside their iteration (they still cost one
+/// residual evaluation each, counted here as before).
 #[test]
 fn frozen_solver_counters() {
     let counters = |r: &whipsim::solver::RunReport| {

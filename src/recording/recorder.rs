@@ -890,9 +890,9 @@ impl Observer for Recorder {
             time: event.time,
             iteration: event.iteration,
             global_iteration: event.global_iteration,
-            residual_norm: event.residual_norm,
+            residual_norm: event.residual_norm_inf,
             relative_residual: event.relative_residual,
-            increment_norm: event.increment_norm,
+            increment_norm: event.increment_norm_inf,
             tangent_rebuilt: event.tangent_rebuilt,
         };
         let record = matches!(

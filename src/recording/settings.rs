@@ -78,7 +78,7 @@ impl fmt::Display for StepRange {
 
 impl FromStr for StepRange {
     type Err = RecordingError;
-    /// Parses `A..B`.
+    /// Parses `A..B` (half-open: A up to B − 1, as Rust's ranges) or `A..=B` (B included).
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let invalid = |reason: &str| RecordingError::InvalidSetting {
             field: "recording.trace",
@@ -87,15 +87,25 @@ impl FromStr for StepRange {
         };
         let (a, b) = s
             .split_once("..")
-            .ok_or_else(|| invalid("expected A..B (first step, one past the last)"))?;
+            .ok_or_else(|| invalid("expected A..B (steps A to B − 1) or A..=B (steps A to B)"))?;
         let start = a
             .trim()
             .parse()
             .map_err(|_| invalid("A is not a step index"))?;
-        let end = b
+        let (b, inclusive) = match b.strip_prefix('=') {
+            Some(b) => (b, true),
+            None => (b, false),
+        };
+        let last: usize = b
             .trim()
             .parse()
             .map_err(|_| invalid("B is not a step index"))?;
+        let end = if inclusive {
+            last.checked_add(1)
+                .ok_or_else(|| invalid("B is too large"))?
+        } else {
+            last
+        };
         let range = StepRange { start, end };
         range.validate()?;
         Ok(range)
@@ -266,6 +276,12 @@ mod tests {
             StepRange { start: 10, end: 20 }
         );
         assert!("20..10".parse::<StepRange>().is_err());
+        // A..=B includes B; A..B stops before it
+        let inclusive: StepRange = "10..=20".parse().unwrap();
+        assert!(inclusive.contains(20) && !inclusive.contains(21) && inclusive.contains(10));
+        let half_open: StepRange = "10..20".parse().unwrap();
+        assert!(half_open.contains(19) && !half_open.contains(20));
+        assert!("5..=5".parse::<StepRange>().unwrap().contains(5));
         assert!("10-20".parse::<StepRange>().is_err());
         let s: RecordingSettings =
             toml::from_str("level = \"summary\"\nevery = 5\ntrace = { start = 3, end = 6 }")

@@ -1,8 +1,10 @@
 //! The analysis loop: owns the iteration over steps, books energy and notifies observers
 //! (the algorithm itself never calls them).
 
-use super::newmark::{Newmark, NewmarkParameters, NewtonSettings, StepFailure};
+use super::failure::{FailureReason, NonFiniteQuantity, StepFailure};
+use super::newmark::Newmark;
 use super::observer::{IterationEvent, Observer, RunEnd, RunStart, StepEvent};
+use super::settings::{NewmarkParameters, NewtonSettings};
 use crate::energy::{EnergyLedger, EnergySnapshot};
 use crate::system::System;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -161,12 +163,26 @@ impl Analysis {
                     }
                     let state = self.integrator.state();
                     let stored = self.system.stored_energies(&state);
+                    // the step converged but its stored energy overflowed: numerical failure
+                    // is failure, and the ledger keeps the last finite step
+                    let overflow = stored.iter().enumerate().find_map(|(m, energies)| {
+                        energies.iter().position(|e| !e.is_finite()).map(|c| {
+                            let spec = &self.system.models()[m];
+                            format!("{}/{}", spec.name, spec.components[c].name)
+                        })
+                    });
+                    if let Some(term) = overflow {
+                        return self.energy_failure(index, term, log);
+                    }
                     self.ledger.book_step(
                         &self.integrator.x,
                         &self.integrator.a,
                         self.system.component_forces(),
                         &stored,
                     );
+                    if let Some(term) = non_finite_energy(self.ledger.snapshot()) {
+                        return self.energy_failure(index, term, log);
+                    }
                     let mut event = self.event();
                     event.iterations = log.len().saturating_sub(1);
                     if let Err(e) = observer.on_step(&event) {
@@ -188,13 +204,35 @@ impl Analysis {
         }
     }
 
+    /// Ends the run at `step` because the energy term `term` is not finite.
+    fn energy_failure(
+        &self,
+        step: usize,
+        term: String,
+        log: Vec<super::failure::IterationRecord>,
+    ) -> RunEnd {
+        let failure = StepFailure::new(
+            step,
+            self.integrator.time,
+            FailureReason::NonFinite {
+                quantity: NonFiniteQuantity::Energy,
+                at: Some(term),
+            },
+            log,
+            self.system.dof_names(),
+            self.integrator.flight_recorder().snapshot(),
+        );
+        RunEnd::Failed(Box::new(failure))
+    }
+
     fn emit_iterations(
         &mut self,
         step: usize,
         time: f64,
-        log: &[super::newmark::IterationRecord],
+        log: &[super::failure::IterationRecord],
         observer: &mut dyn Observer,
     ) -> Result<(), super::observer::ObserverError> {
+        let names = self.system.dof_names();
         for record in log {
             self.global_iteration += 1;
             observer.on_iteration(&IterationEvent {
@@ -202,13 +240,37 @@ impl Analysis {
                 time,
                 iteration: record.iteration,
                 global_iteration: self.global_iteration,
-                residual_norm: record.residual_norm,
+                residual_norm_inf: record.residual_norm,
                 relative_residual: record.relative_residual,
-                increment_norm: record.increment_norm,
+                increment_norm_inf: record.increment_norm,
                 tangent_rebuilt: record.tangent_rebuilt,
+                criterion: record.criterion,
+                line_search_backtracks: record.line_search_backtracks,
+                worst_dof: record.worst_dof,
+                worst_dof_name: names.get(record.worst_dof).map_or("", |n| n.as_str()),
+                worst_residual: record.worst_residual,
                 residual: record.residual.as_deref(),
             })?;
         }
         Ok(())
     }
+}
+
+/// The first non-finite term of the ledger, named (`kinetic_j`, `hull/elastic`), if any.
+fn non_finite_energy(e: &EnergySnapshot) -> Option<String> {
+    let totals = [
+        ("kinetic_j", e.kinetic_j),
+        ("potential_j", e.potential_j),
+        ("work_input_j", e.work_input_j),
+        ("dissipated_j", e.dissipated_j),
+        ("balance_error_j", e.balance_error_j),
+        ("balance_error_relative", e.balance_error_relative),
+    ];
+    if let Some((name, _)) = totals.iter().find(|(_, v)| !v.is_finite()) {
+        return Some(name.to_string());
+    }
+    e.components
+        .iter()
+        .find(|c| !(c.stored_j.is_finite() && c.dissipated_j.is_finite()))
+        .map(|c| c.name.clone())
 }

@@ -6,7 +6,7 @@
 //! a no-op default, so an observer implements only what it needs.
 
 use crate::energy::EnergySnapshot;
-use crate::solver::StepFailure;
+use crate::solver::{Criterion, StepFailure};
 use crate::system::System;
 
 /// An error raised by an observer (a recording that cannot be written). Ends the run.
@@ -33,25 +33,41 @@ pub struct RunStart<'a> {
     pub initial: StepEvent<'a>,
 }
 
-/// One Newton iteration.
+/// One Newton iteration (after its line-search halvings, if any).
+///
+/// Every norm is the ∞-norm (largest |entry|) over all DOF. Forces are in N (N·m on rotational
+/// DOF), increments in m (rad).
 #[derive(Debug, Clone, Copy)]
 pub struct IterationEvent<'a> {
     /// Step being solved (1-based; step 0 is the initial state).
     pub step: usize,
     /// Time at the end of that step, s.
     pub time: f64,
-    /// Iteration index within the step (0 = the predictor).
+    /// Iteration index within the step (0 = the predictor; k = after the k-th solve).
     pub iteration: usize,
     /// Iteration counter running continuously across steps (monotonic).
     pub global_iteration: u64,
-    /// ∞-norm of the residual before this iteration's solve, N (or N·m).
-    pub residual_norm: f64,
-    /// Residual norm over the force scale, dimensionless.
+    /// ‖R‖∞ at this iterate, N (or N·m).
+    pub residual_norm_inf: f64,
+    /// ‖R‖∞ / F, dimensionless, where the force scale F is the largest |entry| of any single
+    /// force component at this iterate (inertia, stiffness, damping, loads, …), so that a
+    /// residual small next to the forces in play counts as small.
     pub relative_residual: f64,
-    /// ∞-norm of the displacement increment this iteration applied, m (or rad); 0 if none.
-    pub increment_norm: f64,
-    /// Whether the tangent was rebuilt and factored in this iteration.
+    /// ‖δx‖∞ of the displacement increment this iteration applied (after line-search
+    /// halvings), m (or rad); 0 at the predictor.
+    pub increment_norm_inf: f64,
+    /// Whether the tangent was rebuilt and factored for this iteration's solve.
     pub tangent_rebuilt: bool,
+    /// What the convergence test decided at this iterate (`continue` unless it is the last).
+    pub criterion: Criterion,
+    /// Line-search halvings of this iteration's increment (each one residual evaluation).
+    pub line_search_backtracks: usize,
+    /// The DOF with the largest |residual| (global index).
+    pub worst_dof: usize,
+    /// Its name (`node07/w`, `absorber/x`).
+    pub worst_dof_name: &'a str,
+    /// The residual at that DOF (signed), N (or N·m); |worst_residual| = residual_norm_inf.
+    pub worst_residual: f64,
     /// The residual vector, when the observer asked for it for this step.
     pub residual: Option<&'a [f64]>,
 }
@@ -87,7 +103,9 @@ pub enum RunEnd {
         /// Final time, s.
         time: f64,
     },
-    /// A step failed (Newton divergence, a model or linear-solver error).
+    /// A step failed (Newton divergence, a non-finite value, a model or linear-solver error).
+    /// The failure carries the flight recorder's residual and increment vectors of the last
+    /// steps, the failing one last.
     Failed(Box<StepFailure>),
     /// The stop flag was raised (Ctrl-C).
     Interrupted {

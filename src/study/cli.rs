@@ -27,7 +27,9 @@ pub struct StudyArgs {
     /// Record every N-th step.
     #[arg(long, default_value_t = 1)]
     pub every: usize,
-    /// Full Newton iteration traces for steps A..B only (e.g. `100..120`).
+    /// Full Newton iteration traces (every residual vector) for a step range: `A..B` is steps
+    /// A to B − 1 (half-open, as Rust ranges: `100..120` traces 100 … 119); `A..=B` includes
+    /// B. Steps count from 1. A failing step's vectors are kept anyway (flight recorder).
     #[arg(long)]
     pub trace_steps: Option<String>,
     /// Root folder of the recordings.

@@ -36,7 +36,7 @@ pub struct Trace {
 impl Observer for Trace {
     fn on_iteration(&mut self, e: &IterationEvent) -> Result<(), ObserverError> {
         self.iterations
-            .push((e.step, e.iteration, e.residual_norm, e.tangent_rebuilt));
+            .push((e.step, e.iteration, e.residual_norm_inf, e.tangent_rebuilt));
         Ok(())
     }
     fn on_step(&mut self, e: &StepEvent) -> Result<(), ObserverError> {
