@@ -74,7 +74,11 @@ impl Observer for ProgressObserver {
     }
 
     fn on_end(&mut self, end: &RunEnd, _last: &StepEvent) -> Result<(), ObserverError> {
-        self.bar.abandon_with_message(end.describe());
+        match end {
+            // the study prints the failure as one line of its own
+            RunEnd::Failed(_) => self.bar.finish_and_clear(),
+            _ => self.bar.abandon_with_message(end.describe()),
+        }
         Ok(())
     }
 }

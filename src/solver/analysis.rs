@@ -29,6 +29,9 @@ pub struct RunReport {
     pub wall_time_s: f64,
     /// The linear solver used.
     pub linear_solver: String,
+    /// The failing step, its reason, worst DOF and flight record, when the run failed.
+    #[serde(skip)]
+    pub failure: Option<Box<StepFailure>>,
 }
 
 /// A transient analysis: a system, an integrator, a ledger.
@@ -138,6 +141,10 @@ impl Analysis {
             energy: self.ledger.snapshot().clone(),
             wall_time_s: wall,
             linear_solver: self.integrator.linear_solver(),
+            failure: match end {
+                RunEnd::Failed(failure) => Some(failure),
+                _ => None,
+            },
         }
     }
 

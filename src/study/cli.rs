@@ -136,6 +136,11 @@ pub fn table(outcomes: &[&CaseOutcome]) -> String {
     let zeta = |z: Option<f64>| z.map_or("—".to_string(), |z| format!("{:.3} %", 100.0 * z));
     for o in outcomes {
         let s = &o.summary;
+        if let Some(f) = &s.failure {
+            // no peaks or ratios from a run that did not finish
+            out.push_str(&format!("{:<width$} {}\n", s.name, f.table_cell()));
+            continue;
+        }
         let find = |mode: &str| s.identification.iter().find(|i| i.mode == mode);
         let mut parts: Vec<(&String, f64)> = s
             .dissipated_percent
@@ -196,6 +201,8 @@ pub fn table_json(outcomes: &[&CaseOutcome]) -> serde_json::Value {
                 let s = &o.summary;
                 serde_json::json!({
                     "name": s.name,
+                    "status": s.status,
+                    "failure": s.failure,
                     "zeta_2node": s.zeta_2node,
                     "dissipated_percent": s.dissipated_percent,
                     "balance_error_relative": s.balance_error_relative,
@@ -241,7 +248,10 @@ pub fn run_from_args(args: &StudyArgs, embedded: &str, source_name: &str) -> any
     );
     let (run_id, outcomes) = run_study(&file, &options, stop)?;
     let ok: Vec<&CaseOutcome> = outcomes.iter().filter_map(|o| o.as_ref().ok()).collect();
-    let errors: Vec<&String> = outcomes.iter().filter_map(|o| o.as_ref().err()).collect();
+    let errors: Vec<String> = outcomes
+        .iter()
+        .filter_map(|o| o.as_ref().err().cloned())
+        .collect();
     let dir = study_dir(&options, &file.study.name, &run_id);
     let summary = serde_json::json!({
         "study": file.study.name,
@@ -281,22 +291,37 @@ pub fn run_from_args(args: &StudyArgs, embedded: &str, source_name: &str) -> any
         }
         println!("summary: {}", dir.join("summary.json").display());
     }
-    for e in &errors {
+    exit_if_failed(&ok, &errors);
+    Ok(())
+}
+
+/// Prints one line per case that failed to start or did not complete and ends the program
+/// with status 1 (no backtrace: a failed case is a result, not a crash).
+fn exit_if_failed(ok: &[&CaseOutcome], errors: &[String]) {
+    for e in errors {
         eprintln!("error: {e}");
     }
-    let failed: Vec<&str> = ok
+    let failed: Vec<&CaseOutcome> = ok
         .iter()
-        .filter(|o| o.summary.status != "completed")
-        .map(|o| o.summary.name.as_str())
+        .copied()
+        .filter(|o| o.summary.failure.is_some())
         .collect();
-    if !errors.is_empty() || !failed.is_empty() {
-        anyhow::bail!(
-            "{} case(s) did not complete: {}",
-            errors.len() + failed.len(),
-            failed.join(", ")
-        );
+    for o in &failed {
+        if let Some(f) = &o.summary.failure {
+            eprintln!("error: {}", f.line(&o.summary.name));
+        }
     }
-    Ok(())
+    if errors.is_empty() && failed.is_empty() {
+        return;
+    }
+    eprintln!(
+        "error: {} of {} case(s) did not complete",
+        errors.len() + failed.len(),
+        errors.len() + ok.len()
+    );
+    use std::io::Write;
+    std::io::stdout().flush().ok();
+    std::process::exit(1);
 }
 
 /// `damping_budget.toml`: which studies go into the budget.
@@ -386,11 +411,6 @@ pub fn budget_main(embedded: &str, studies: &[(&str, &str)]) -> anyhow::Result<(
         println!("{}", table(&refs));
         println!("summary: {}", dir.join("summary.json").display());
     }
-    for e in &errors {
-        eprintln!("error: {e}");
-    }
-    if !errors.is_empty() {
-        anyhow::bail!("{} case(s) failed to run", errors.len());
-    }
+    exit_if_failed(&refs, &errors);
     Ok(())
 }

@@ -6,6 +6,7 @@
 pub mod cli;
 pub mod comparison;
 pub mod config;
+pub mod failure;
 pub mod figures;
 pub mod probe;
 pub mod runner;

@@ -122,6 +122,8 @@ pub struct CaseSummary {
     pub notes: Vec<String>,
     /// Where the recordings are.
     pub recording_dir: Option<String>,
+    /// Why the case did not complete (`None` when it did).
+    pub failure: Option<super::failure::CaseFailure>,
 }
 
 /// One finished case.
@@ -209,6 +211,7 @@ pub fn run_case(
     let id_start = identification_start(header, &scenario);
     let mut notes = scenario.warnings.clone();
     notes.extend(scenario.system.notes());
+    let dof_names = scenario.system.dof_names().to_vec();
     let (mut analysis, hull, _dry, _config) = scenario
         .into_analysis()
         .map_err(|e| anyhow::anyhow!("case `{}`: {e}", case.name))?;
@@ -353,7 +356,17 @@ pub fn run_case(
             .collect(),
         notes,
         recording_dir,
+        failure: super::failure::CaseFailure::from_report(&report),
     };
+    let mut summary = summary;
+    if let (Some(dir), Some(f), Some(cf)) = (&case_dir, &report.failure, summary.failure.as_mut()) {
+        match super::failure::write_flight_record(&dir.path, f, &dof_names) {
+            Ok(path) => cf.flight_recorder = Some(path.display().to_string()),
+            Err(e) => summary
+                .notes
+                .push(format!("flight recorder not written: {e}")),
+        }
+    }
     if let Some(dir) = &case_dir {
         // the recorder wrote summary.json (steps, iterations, wall time, ledger); add the study's
         let mut value = std::fs::read_to_string(dir.summary())
@@ -430,6 +443,8 @@ pub fn run_study(
                 .map_err(|e| format!("{e:#}"));
                 if jobs > 1 {
                     match &outcome {
+                        // a case that did not complete is told once, at the end, in one line
+                        Ok(o) if o.summary.failure.is_some() => {}
                         Ok(o) => eprintln!(
                             "  case {:<24} {} ({} steps, {:.1} s)",
                             o.summary.name,
@@ -437,7 +452,7 @@ pub fn run_study(
                             o.summary.steps,
                             o.summary.wall_time_s
                         ),
-                        Err(e) => eprintln!("  case {:<24} failed to start: {e}", cases[i].name),
+                        Err(_) => {}
                     }
                 }
                 *results[i].lock().unwrap_or_else(|p| p.into_inner()) = Some(outcome);

@@ -1,0 +1,185 @@
+//! Failures told plainly: what a study prints, tabulates and keeps when a case does not
+//! complete — one terminal line per case (case, step, time, the reason in words, the worst DOF
+//! and its residual, a hint, and the file holding the flight recorder's vectors), the table
+//! cell "failed at step N (t = …)" in place of stale peaks, and `flight_recorder.json` beside
+//! the case's recordings.
+
+use crate::solver::{RunReport, StepFailure};
+use std::path::{Path, PathBuf};
+
+/// Why a case did not complete, in the words of the summary (`summary.json`, `case.failure`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CaseFailure {
+    /// `failed`, `interrupted` or `observer_failed`.
+    pub status: String,
+    /// The step that failed (1-based), or the last accepted one when interrupted.
+    pub step: usize,
+    /// Its time, s.
+    pub time_s: f64,
+    /// The reason in words (`Newton did not converge in 25 iterations`).
+    pub reason: String,
+    /// The DOF with the largest |residual| at the last iterate (`node09/theta_y`).
+    pub worst_dof: Option<String>,
+    /// Its residual, N (N·m for a rotation).
+    pub worst_residual: Option<f64>,
+    /// What to try, where one is known.
+    pub hint: Option<String>,
+    /// The file with the flight recorder's residual and increment vectors, if written.
+    pub flight_recorder: Option<String>,
+}
+
+impl CaseFailure {
+    /// The failure of a run that did not complete (`None` for a completed run).
+    pub fn from_report(report: &RunReport) -> Option<Self> {
+        if report.status == "completed" {
+            return None;
+        }
+        if let Some(f) = &report.failure {
+            return Some(Self {
+                status: report.status.clone(),
+                step: f.step,
+                time_s: f.time,
+                reason: f.reason.to_string(),
+                worst_dof: f.worst_dof.as_ref().map(|w| w.name.clone()),
+                worst_residual: f.worst_dof.as_ref().map(|w| w.residual),
+                hint: f.reason.hint().map(str::to_string),
+                flight_recorder: None,
+            });
+        }
+        // interrupted, or an observer (a recording) failed: no failing step
+        Some(Self {
+            status: report.status.clone(),
+            step: report.steps,
+            time_s: report.final_time_s,
+            reason: report.message.clone(),
+            worst_dof: None,
+            worst_residual: None,
+            hint: None,
+            flight_recorder: None,
+        })
+    }
+
+    /// The table cell: `failed at step 12 (t = 0.006 s)`.
+    pub fn table_cell(&self) -> String {
+        match self.status.as_str() {
+            "interrupted" => format!(
+                "interrupted after step {} (t = {} s)",
+                self.step,
+                seconds(self.time_s)
+            ),
+            "failed" => format!(
+                "failed at step {} (t = {} s)",
+                self.step,
+                seconds(self.time_s)
+            ),
+            other => format!(
+                "{other} at step {} (t = {} s)",
+                self.step,
+                seconds(self.time_s)
+            ),
+        }
+    }
+
+    /// The one terminal line for case `name`.
+    pub fn line(&self, name: &str) -> String {
+        let mut line = format!("case {name} {}: {}", self.table_cell(), self.reason);
+        if let (Some(dof), Some(r)) = (&self.worst_dof, self.worst_residual) {
+            if r.is_finite() && r != 0.0 {
+                line.push_str(&format!(
+                    "; worst DOF {dof}, residual {r:.3e} {}",
+                    residual_unit(dof)
+                ));
+            }
+        }
+        if let Some(hint) = &self.hint {
+            line.push_str(&format!("; {hint}"));
+        }
+        if let Some(path) = &self.flight_recorder {
+            line.push_str(&format!("; flight recorder: {path}"));
+        }
+        line
+    }
+}
+
+/// Seconds with as many digits as a step needs (0.0005, 0.25, 1.5).
+fn seconds(t: f64) -> String {
+    let text = format!("{t:.6}");
+    let text = text.trim_end_matches('0');
+    text.strip_suffix('.').unwrap_or(text).to_string()
+}
+
+/// N·m for a rotational DOF (`…/theta_y`), N otherwise.
+fn residual_unit(dof: &str) -> &'static str {
+    if dof
+        .rsplit('/')
+        .next()
+        .is_some_and(|c| c.starts_with("theta"))
+    {
+        "N·m"
+    } else {
+        "N"
+    }
+}
+
+/// Writes the flight recorder of `failure` to `<dir>/flight_recorder.json`: the DOF names,
+/// the failing step's iteration log, and for each of the last K steps (the failing one last)
+/// every iteration's residual vector (N, N·m) and increment vector (m, rad).
+pub fn write_flight_record(
+    dir: &Path,
+    failure: &StepFailure,
+    dof_names: &[String],
+) -> std::io::Result<PathBuf> {
+    let path = dir.join("flight_recorder.json");
+    let value = serde_json::json!({
+        "step": failure.step,
+        "time_s": failure.time,
+        "reason": failure.reason.to_string(),
+        "worst_dof": failure.worst_dof,
+        "norms": "residual_norm is ‖R‖∞ (N or N·m); relative_residual is ‖R‖∞ / max(F, F₀); increment_norm is ‖δx‖∞ (m or rad)",
+        "iterations": failure.iterations,
+        "dof_names": dof_names,
+        "steps": failure.flight_record,
+    });
+    let text = serde_json::to_string(&value).map_err(std::io::Error::other)?;
+    std::fs::write(&path, text)?;
+    Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn failure() -> CaseFailure {
+        CaseFailure {
+            status: "failed".into(),
+            step: 12,
+            time_s: 0.006,
+            reason: "Newton did not converge in 25 iterations".into(),
+            worst_dof: Some("node09/theta_y".into()),
+            worst_residual: Some(-1.25e5),
+            hint: Some("try a smaller Δt".into()),
+            flight_recorder: Some("recordings/s/run-0001/c/flight_recorder.json".into()),
+        }
+    }
+
+    #[test]
+    fn one_line_with_everything_a_user_needs() {
+        let line = failure().line("coulomb");
+        assert_eq!(
+            line,
+            "case coulomb failed at step 12 (t = 0.006 s): Newton did not converge in 25 iterations; worst DOF node09/theta_y, residual -1.250e5 N·m; try a smaller Δt; flight recorder: recordings/s/run-0001/c/flight_recorder.json"
+        );
+        assert!(!line.contains('\n'));
+        assert_eq!(failure().table_cell(), "failed at step 12 (t = 0.006 s)");
+    }
+
+    #[test]
+    fn units_and_times() {
+        assert_eq!(residual_unit("node03/w"), "N");
+        assert_eq!(residual_unit("node03/theta_x"), "N·m");
+        assert_eq!(residual_unit("absorber/x"), "N");
+        assert_eq!(seconds(0.0005), "0.0005");
+        assert_eq!(seconds(1.5), "1.5");
+        assert_eq!(seconds(2.0), "2");
+    }
+}
