@@ -128,7 +128,7 @@ impl SolverConfig {
             n.reference_displacement_m,
         )?;
         if n.max_reuse_iterations > n.max_iterations {
-            return Err(ConfigError::invalid(
+            return Err(InvalidField::new(
                 "solver.newton.max_reuse_iterations",
                 n.max_reuse_iterations,
                 format!(
@@ -138,7 +138,7 @@ impl SolverConfig {
             ));
         }
         if !(1..=1000).contains(&n.flight_recorder_steps) {
-            return Err(ConfigError::invalid(
+            return Err(InvalidField::new(
                 "solver.newton.flight_recorder_steps",
                 n.flight_recorder_steps,
                 "must be 1 … 1000 (steps of residual vectors kept for a failure)",
