@@ -13,6 +13,9 @@ pub enum PlotError {
         /// Why it is refused.
         reason: String,
     },
+    /// The drawing library failed.
+    #[error("cannot draw plot: {0}")]
+    Draw(String),
     /// The file cannot be written.
     #[error("cannot write plot {path}: {message}")]
     Io {
@@ -35,6 +38,13 @@ impl PlotError {
             value: value.to_string(),
             reason: reason.into(),
         }
+    }
+}
+
+impl PlotError {
+    /// A drawing failure.
+    pub fn draw(message: impl std::fmt::Display) -> Self {
+        PlotError::Draw(message.to_string())
     }
 }
 

@@ -1,13 +1,15 @@
-//! Line plots: one or more panels stacked over a shared x axis, each with its series, y axis
-//! and legend.
+//! Line plots: one or more panels stacked over a shared x axis, each with its series and y
+//! axis, and the legend in a column of its own to the right (it never covers data).
 
-use super::axis::Axis;
+use super::canvas::{self, Figure};
 use super::downsample::{finite_runs, min_max_per_column};
-use super::error::{write_file, PlotError};
+use super::error::PlotError;
 use super::style::{self, LineStyle};
-use super::svg::{text_width, Anchor, Svg};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::RGBColor;
 
-/// A line plot, built step by step and written as SVG.
+/// A line plot, built step by step and written as SVG or PNG.
 ///
 /// ```no_run
 /// # use whipsim::plot::LinePlot;
@@ -18,19 +20,20 @@ use super::svg::{text_width, Anchor, Svg};
 ///     .series("q₂", &t, &q)
 ///     .panel("bubble radius (m)")
 ///     .series("radius", &t, &r)
-///     .write_svg("whipping.svg")?;
+///     .write("whipping.png")?;
 /// # Ok::<(), whipsim::plot::PlotError>(())
 /// ```
 ///
-/// Non-finite values leave a gap in their line. A series of more than four points per pixel
-/// column with increasing x is reduced to the first, lowest, highest and last point of each
-/// column, which draws the same picture.
+/// The x axis ends at the data (or at [`x_range`](Self::x_range)). Non-finite values leave a
+/// gap in their line. A series of more than four points per pixel column with increasing x is
+/// reduced to the first, lowest, highest and last point of each column, which draws the same
+/// picture.
 #[derive(Debug, Clone)]
 pub struct LinePlot {
-    title: String,
+    title: Option<String>,
     x_label: String,
-    width_px: f64,
-    height_px: Option<f64>,
+    width_px: u32,
+    height_px: Option<u32>,
     x_range: Option<(f64, f64)>,
     panels: Vec<Panel>,
     markers: Vec<Marker>,
@@ -49,6 +52,7 @@ struct Series {
     xs: Vec<f64>,
     ys: Vec<f64>,
     style: LineStyle,
+    colour: Option<RGBColor>,
 }
 
 #[derive(Debug, Clone)]
@@ -58,17 +62,15 @@ struct Marker {
 }
 
 /// Panel height by default, px.
-const DEFAULT_PANEL_HEIGHT: f64 = 330.0;
-/// Gap between panels, px.
-const PANEL_GAP: f64 = 34.0;
+const DEFAULT_PANEL_HEIGHT: u32 = 340;
 
 impl LinePlot {
-    /// A plot with a title and one empty panel; 900 px wide, 330 px per panel plus margins.
+    /// A plot with a title and one empty panel; 1000 px wide, 340 px per panel plus margins.
     pub fn new(title: impl Into<String>) -> Self {
         Self {
-            title: title.into(),
+            title: Some(title.into()),
             x_label: String::new(),
-            width_px: 900.0,
+            width_px: 1000,
             height_px: None,
             x_range: None,
             panels: vec![Panel {
@@ -78,6 +80,12 @@ impl LinePlot {
             }],
             markers: Vec::new(),
         }
+    }
+
+    /// Leaves the title out (a figure for a report, whose caption says what it is).
+    pub fn without_title(mut self) -> Self {
+        self.title = None;
+        self
     }
 
     /// The label of the shared x axis, with its unit (`"time (s)"`).
@@ -92,25 +100,49 @@ impl LinePlot {
         self
     }
 
-    /// Adds a solid series to the current panel; `xs` and `ys` must have the same length
-    /// (checked when the plot is drawn).
+    /// Adds a solid series to the current panel in the next palette colour; `xs` and `ys`
+    /// must have the same length (checked when the plot is drawn).
     pub fn series(self, name: impl Into<String>, xs: &[f64], ys: &[f64]) -> Self {
-        self.styled_series(name, xs, ys, LineStyle::Solid)
+        self.push(name.into(), xs, ys, LineStyle::Solid, None)
     }
 
     /// Adds a series drawn in `style` to the current panel.
     pub fn styled_series(
-        mut self,
+        self,
         name: impl Into<String>,
         xs: &[f64],
         ys: &[f64],
         style: LineStyle,
     ) -> Self {
+        self.push(name.into(), xs, ys, style, None)
+    }
+
+    /// Adds a solid series in a given colour (a mechanism's, from
+    /// [`mechanism_colour`](super::mechanism_colour)).
+    pub fn coloured_series(
+        self,
+        name: impl Into<String>,
+        xs: &[f64],
+        ys: &[f64],
+        colour: RGBColor,
+    ) -> Self {
+        self.push(name.into(), xs, ys, LineStyle::Solid, Some(colour))
+    }
+
+    fn push(
+        mut self,
+        name: String,
+        xs: &[f64],
+        ys: &[f64],
+        style: LineStyle,
+        colour: Option<RGBColor>,
+    ) -> Self {
         self.current().series.push(Series {
-            name: name.into(),
+            name,
             xs: xs.to_vec(),
             ys: ys.to_vec(),
             style,
+            colour,
         });
         self
     }
@@ -148,8 +180,8 @@ impl LinePlot {
         self
     }
 
-    /// Image size in px. Default width 900; default height 330 per panel plus margins.
-    pub fn size(mut self, width_px: f64, height_px: f64) -> Self {
+    /// Image size in px. Default width 1000; default height 340 per panel plus margins.
+    pub fn size(mut self, width_px: u32, height_px: u32) -> Self {
         self.width_px = width_px;
         self.height_px = Some(height_px);
         self
@@ -160,408 +192,236 @@ impl LinePlot {
         &mut self.panels[last]
     }
 
-    /// Writes the plot as an SVG file.
+    /// Writes the plot as SVG (`.svg`) or PNG (`.png`), by the extension of `path`.
+    pub fn write(&self, path: impl AsRef<std::path::Path>) -> Result<(), PlotError> {
+        canvas::write(self, path.as_ref())
+    }
+
+    /// Writes the plot as an SVG file (whatever the extension).
     pub fn write_svg(&self, path: impl AsRef<std::path::Path>) -> Result<(), PlotError> {
-        let svg = self.to_svg()?;
-        write_file(path.as_ref(), &svg)
+        super::error::write_file(path.as_ref(), &self.to_svg()?)
     }
 
     /// The plot as an SVG document.
     pub fn to_svg(&self) -> Result<String, PlotError> {
-        self.validate()?;
-        let panel_count = self.panels.len() as f64;
-        let top = 44.0
-            + if self.markers.iter().any(|m| !m.label.is_empty()) {
-                14.0
-            } else {
-                0.0
-            };
-        let bottom = 58.0;
-        let height = self.height_px.unwrap_or(
-            top + bottom + panel_count * DEFAULT_PANEL_HEIGHT + (panel_count - 1.0) * PANEL_GAP,
-        );
-        let panel_height = (height - top - bottom - (panel_count - 1.0) * PANEL_GAP) / panel_count;
-        if panel_height < 40.0 {
-            return Err(PlotError::invalid(
-                "size.height_px",
-                height,
-                format!("leaves {panel_height:.0} px per panel, need at least 40"),
-            ));
+        canvas::to_svg(self)
+    }
+
+    /// The x range drawn: the given one, or exactly the data's.
+    pub fn drawn_x_range(&self) -> (f64, f64) {
+        if let Some(r) = self.x_range {
+            return r;
         }
-
-        // axes
-        let x_axis = match self.x_range {
-            Some((min, max)) => Axis::new(min, max, 8, false),
-            None => {
-                let (lo, hi) = self
-                    .panels
-                    .iter()
-                    .flat_map(|p| &p.series)
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |acc, s| {
-                        extent(&s.xs, acc)
-                    });
-                Axis::new(lo, hi, 8, true)
-            }
-        };
-        let y_axes: Vec<Axis> = self
-            .panels
-            .iter()
-            .map(|panel| match panel.y_range {
-                Some((min, max)) => Axis::new(min, max, 6, false),
-                None => {
-                    let (lo, hi) = panel
-                        .series
-                        .iter()
-                        .fold((f64::INFINITY, f64::NEG_INFINITY), |acc, s| {
-                            extent_within(&s.xs, &s.ys, x_axis.min, x_axis.max, acc)
-                        });
-                    Axis::new(lo, hi, 6, true)
-                }
-            })
-            .collect();
-
-        // horizontal layout: y label, tick labels | plot | legend
-        let tick_label_width = y_axes
-            .iter()
-            .flat_map(|a| &a.labels)
-            .map(|l| text_width(l, style::TICK_SIZE))
-            .fold(0.0, f64::max);
-        let left = 14.0 + style::LABEL_SIZE + 10.0 + tick_label_width + style::TICK_LENGTH + 4.0;
-        let legend_width = self
+        let (lo, hi) = self
             .panels
             .iter()
             .flat_map(|p| &p.series)
-            .map(|s| text_width(&s.name, style::LEGEND_SIZE))
-            .fold(0.0, f64::max);
-        let right = if legend_width > 0.0 {
-            16.0 + 26.0 + legend_width + 14.0
-        } else {
-            24.0
-        };
-        let plot_width = self.width_px - left - right;
-        if plot_width < 60.0 {
-            return Err(PlotError::invalid(
-                "size.width_px",
-                self.width_px,
-                format!("leaves {plot_width:.0} px for the plot area, need at least 60"),
-            ));
+            .flat_map(|s| s.xs.iter().zip(&s.ys))
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (x, _)| {
+                (lo.min(*x), hi.max(*x))
+            });
+        widen(lo, hi)
+    }
+
+    fn y_range_of(&self, panel: &Panel, (x0, x1): (f64, f64)) -> (f64, f64) {
+        if let Some(r) = panel.y_range {
+            return r;
         }
+        let (lo, hi) = panel
+            .series
+            .iter()
+            .flat_map(|s| s.xs.iter().zip(&s.ys))
+            .filter(|(x, y)| x.is_finite() && y.is_finite() && **x >= x0 && **x <= x1)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, y)| {
+                (lo.min(*y), hi.max(*y))
+            });
+        let (lo, hi) = widen(lo, hi);
+        let pad = 0.05 * (hi - lo);
+        (lo - pad, hi + pad)
+    }
+}
 
-        let mut svg = Svg::new(self.width_px, height);
-        svg.text(
-            self.width_px / 2.0,
-            26.0,
-            &self.title,
-            style::TITLE_SIZE,
-            Anchor::Middle,
-            true,
-            0.0,
-            style::TEXT,
-        );
-        let x_to_px = |x: f64| left + x_axis.fraction(x) * plot_width;
-        for (index, (panel, y_axis)) in self.panels.iter().zip(&y_axes).enumerate() {
-            let panel_top = top + index as f64 * (panel_height + PANEL_GAP);
-            let panel_bottom = panel_top + panel_height;
-            let y_to_px = |y: f64| panel_bottom - y_axis.fraction(y) * panel_height;
-            let clip_id = format!("panel{index}");
-            svg.clip_rect(&clip_id, left, panel_top, plot_width, panel_height);
+/// A non-empty range: an empty or one-point extent widened around its value.
+fn widen(lo: f64, hi: f64) -> (f64, f64) {
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (0.0, 1.0);
+    }
+    if hi > lo {
+        return (lo, hi);
+    }
+    let half = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+    (lo - half, hi + half)
+}
 
-            // grid
-            for &t in &x_axis.ticks {
-                svg.line(
-                    x_to_px(t),
-                    panel_top,
-                    x_to_px(t),
-                    panel_bottom,
-                    style::GRID,
-                    1.0,
-                    None,
-                );
-            }
-            for &t in &y_axis.ticks {
-                svg.line(
-                    left,
-                    y_to_px(t),
-                    left + plot_width,
-                    y_to_px(t),
-                    style::GRID,
-                    1.0,
-                    None,
-                );
-            }
-            if y_axis.min < 0.0 && y_axis.max > 0.0 {
-                svg.line(
-                    left,
-                    y_to_px(0.0),
-                    left + plot_width,
-                    y_to_px(0.0),
-                    style::ZERO,
-                    1.0,
-                    None,
-                );
-            }
-
-            // markers
-            for marker in &self.markers {
-                if marker.x < x_axis.min || marker.x > x_axis.max {
-                    continue;
-                }
-                let x = x_to_px(marker.x);
-                svg.line(
-                    x,
-                    panel_top,
-                    x,
-                    panel_bottom,
-                    style::MARKER,
-                    1.0,
-                    Some("4 3"),
-                );
-                if index == 0 && !marker.label.is_empty() {
-                    svg.text(
-                        x,
-                        panel_top - 6.0,
-                        &marker.label,
-                        10.0,
-                        Anchor::Middle,
-                        false,
-                        0.0,
-                        style::MARKER,
-                    );
-                }
-            }
-
-            // series
-            let columns = plot_width.ceil() as usize;
-            for (k, series) in panel.series.iter().enumerate() {
-                for run in finite_runs(&series.xs, &series.ys) {
-                    let reduced = min_max_per_column(&run, x_axis.min, x_axis.max, columns);
-                    let pixels: Vec<(f64, f64)> = reduced
-                        .iter()
-                        .map(|&(x, y)| (x_to_px(x), y_to_px(y)))
-                        .collect();
-                    svg.polyline(
-                        &pixels,
-                        style::colour(k),
-                        1.6,
-                        series.style.dash(),
-                        Some(&clip_id),
-                    );
-                }
-            }
-
-            // frame, y ticks, y label, exponent
-            draw_frame_and_y_ticks(
-                &mut svg,
-                (left, panel_top, plot_width, panel_height),
-                y_axis,
-                y_to_px,
-            );
-            svg.text(
-                14.0 + style::LABEL_SIZE,
-                panel_top + panel_height / 2.0,
-                &panel.y_label,
-                style::LABEL_SIZE,
-                Anchor::Middle,
-                false,
-                -90.0,
-                style::TEXT,
-            );
-            let exponent = y_axis.exponent_label();
-            if !exponent.is_empty() {
-                svg.text(
-                    left,
-                    panel_top - 6.0,
-                    &exponent,
-                    style::TICK_SIZE,
-                    Anchor::Start,
-                    false,
-                    0.0,
-                    style::TEXT,
-                );
-            }
-
-            // legend
-            for (k, series) in panel.series.iter().enumerate() {
-                if series.name.is_empty() {
-                    continue;
-                }
-                let y = panel_top + 14.0 + k as f64 * 18.0;
-                let x = left + plot_width + 16.0;
-                svg.line(
-                    x,
-                    y - 4.0,
-                    x + 22.0,
-                    y - 4.0,
-                    style::colour(k),
-                    2.0,
-                    series.style.dash(),
-                );
-                svg.text(
-                    x + 28.0,
-                    y,
-                    &series.name,
-                    style::LEGEND_SIZE,
-                    Anchor::Start,
-                    false,
-                    0.0,
-                    style::TEXT,
-                );
-            }
-
-            // x ticks: marks on every panel, labels on the bottom one
-            let last = index + 1 == self.panels.len();
-            for (t, label) in x_axis.ticks.iter().zip(&x_axis.labels) {
-                let x = x_to_px(*t);
-                svg.line(
-                    x,
-                    panel_bottom,
-                    x,
-                    panel_bottom + style::TICK_LENGTH,
-                    style::FRAME,
-                    1.0,
-                    None,
-                );
-                if last {
-                    svg.text(
-                        x,
-                        panel_bottom + style::TICK_LENGTH + 3.0 + style::TICK_SIZE,
-                        label,
-                        style::TICK_SIZE,
-                        Anchor::Middle,
-                        false,
-                        0.0,
-                        style::TEXT,
-                    );
-                }
-            }
-            if last {
-                let label_y = panel_bottom + style::TICK_LENGTH + 3.0 + style::TICK_SIZE + 22.0;
-                svg.text(
-                    left + plot_width / 2.0,
-                    label_y,
-                    &self.x_label,
-                    style::LABEL_SIZE,
-                    Anchor::Middle,
-                    false,
-                    0.0,
-                    style::TEXT,
-                );
-                let exponent = x_axis.exponent_label();
-                if !exponent.is_empty() {
-                    svg.text(
-                        left + plot_width,
-                        label_y,
-                        &exponent,
-                        style::TICK_SIZE,
-                        Anchor::End,
-                        false,
-                        0.0,
-                        style::TEXT,
-                    );
-                }
-            }
-        }
-        Ok(svg.finish(&self.title))
+impl Figure for LinePlot {
+    fn size_px(&self) -> (u32, u32) {
+        let n = self.panels.len() as u32;
+        let top = if self.title.is_some() { 40 } else { 10 };
+        (
+            self.width_px,
+            self.height_px
+                .unwrap_or(top + 20 + n * DEFAULT_PANEL_HEIGHT),
+        )
     }
 
     fn validate(&self) -> Result<(), PlotError> {
-        if !(self.width_px.is_finite() && self.width_px > 0.0) {
-            return Err(PlotError::invalid(
-                "size.width_px",
-                self.width_px,
-                "must be > 0",
-            ));
-        }
-        if let Some(h) = self.height_px {
-            if !(h.is_finite() && h > 0.0) {
-                return Err(PlotError::invalid("size.height_px", h, "must be > 0"));
-            }
-        }
-        check_range("x_range", self.x_range)?;
-        for (p, panel) in self.panels.iter().enumerate() {
-            check_range(&format!("panel {p} y_range"), panel.y_range)?;
-            for series in &panel.series {
-                if series.xs.len() != series.ys.len() {
+        for panel in &self.panels {
+            for s in &panel.series {
+                if s.xs.len() != s.ys.len() {
                     return Err(PlotError::invalid(
-                        format!("series \"{}\" ys", series.name),
-                        format!("{} values", series.ys.len()),
-                        format!("must have as many values as its xs ({})", series.xs.len()),
+                        format!("series \"{}\" ys", s.name),
+                        s.ys.len(),
+                        format!("has {} values for {} x values", s.ys.len(), s.xs.len()),
                     ));
                 }
             }
         }
-        for marker in &self.markers {
-            if !marker.x.is_finite() {
-                return Err(PlotError::invalid(
-                    format!("vertical_marker \"{}\" x", marker.label),
-                    marker.x,
-                    "must be a finite number",
-                ));
+        for (name, range) in std::iter::once(("x_range", self.x_range))
+            .chain(self.panels.iter().map(|p| ("y_range", p.y_range)))
+        {
+            if let Some((a, b)) = range {
+                if !(a.is_finite() && b.is_finite() && b > a) {
+                    return Err(PlotError::invalid(
+                        name,
+                        format!("{a}..{b}"),
+                        "must be finite with max > min",
+                    ));
+                }
             }
+        }
+        let (w, h) = self.size_px();
+        let per_panel = h as f64 / self.panels.len() as f64;
+        if w < 300 || per_panel < 80.0 {
+            return Err(PlotError::invalid(
+                "size",
+                format!("{w}×{h} px"),
+                "need at least 300 px of width and 80 px per panel",
+            ));
         }
         Ok(())
     }
-}
 
-/// Checks a user range: finite, min < max.
-pub(crate) fn check_range(field: &str, range: Option<(f64, f64)>) -> Result<(), PlotError> {
-    if let Some((min, max)) = range {
-        if !(min.is_finite() && max.is_finite() && min < max) {
-            return Err(PlotError::invalid(
-                field,
-                format!("[{min}, {max}]"),
-                "must be finite with min < max",
-            ));
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+        let body = match &self.title {
+            Some(t) => root
+                .titled(
+                    t,
+                    (style::FONT, style::TITLE_SIZE)
+                        .into_font()
+                        .color(&style::TEXT),
+                )
+                .map_err(PlotError::draw)?,
+            None => root.margin(10, 0, 0, 0),
+        };
+        let names: Vec<&str> = self
+            .panels
+            .iter()
+            .flat_map(|p| p.series.iter().map(|s| s.name.as_str()))
+            .chain(self.panels.iter().map(|p| p.y_label.as_str()))
+            .collect();
+        let legend_px = if self.panels.iter().all(|p| p.series.is_empty()) {
+            20
+        } else {
+            canvas::legend_width(&names).min(self.width_px / 3)
+        };
+        let (plots, legend) = body.split_horizontally(self.width_px - legend_px);
+        let (x0, x1) = self.drawn_x_range();
+        let areas = plots.split_evenly((self.panels.len(), 1));
+        let mut legend_entries = Vec::new();
+        let last = self.panels.len() - 1;
+        for (index, (panel, area)) in self.panels.iter().zip(&areas).enumerate() {
+            let (y0, y1) = self.y_range_of(panel, (x0, x1));
+            let mut chart = ChartBuilder::on(area)
+                .margin_top(if index == 0 && !self.markers.is_empty() {
+                    18
+                } else {
+                    6
+                })
+                .margin_right(16)
+                .x_label_area_size(if index == last { 48 } else { 26 })
+                .y_label_area_size(92)
+                .build_cartesian_2d(x0..x1, y0..y1)
+                .map_err(PlotError::draw)?;
+            let tick_font = (style::FONT, style::TICK_SIZE)
+                .into_font()
+                .color(&style::TEXT);
+            let label_font = (style::FONT, style::LABEL_SIZE)
+                .into_font()
+                .color(&style::TEXT);
+            chart
+                .configure_mesh()
+                .x_labels(9)
+                .y_labels(6)
+                .x_label_formatter(&|v| canvas::tick_label(*v))
+                .y_label_formatter(&|v| canvas::tick_label(*v))
+                .x_desc(if index == last {
+                    self.x_label.as_str()
+                } else {
+                    ""
+                })
+                .y_desc(panel.y_label.as_str())
+                .label_style(tick_font)
+                .axis_desc_style(label_font)
+                .bold_line_style(style::GRID)
+                .light_line_style(TRANSPARENT)
+                .draw()
+                .map_err(PlotError::draw)?;
+            if y0 < 0.0 && y1 > 0.0 {
+                chart
+                    .draw_series(LineSeries::new(
+                        [(x0, 0.0), (x1, 0.0)],
+                        style::MARKER.mix(0.5),
+                    ))
+                    .map_err(PlotError::draw)?;
+            }
+            for marker in &self.markers {
+                if marker.x < x0 || marker.x > x1 {
+                    continue;
+                }
+                chart
+                    .draw_series(DashedLineSeries::new(
+                        [(marker.x, y0), (marker.x, y1)],
+                        5,
+                        4,
+                        style::MARKER.stroke_width(1),
+                    ))
+                    .map_err(PlotError::draw)?;
+                if index == 0 && !marker.label.is_empty() {
+                    let (px, py) = chart.backend_coord(&(marker.x, y1));
+                    root.draw(&Text::new(
+                        marker.label.clone(),
+                        (px - 4, py - 16),
+                        (style::FONT, 11.0).into_font().color(&style::MARKER),
+                    ))
+                    .map_err(PlotError::draw)?;
+                }
+            }
+            if self.panels.len() > 1 && !panel.series.is_empty() {
+                legend_entries.push((None, panel.y_label.clone(), LineStyle::Solid));
+            }
+            let columns = (self.width_px as usize).max(100);
+            for (k, s) in panel.series.iter().enumerate() {
+                let colour = s.colour.unwrap_or_else(|| style::colour(k));
+                let stroke = colour.stroke_width(2);
+                for run in finite_runs(&s.xs, &s.ys) {
+                    let points = min_max_per_column(&run, x0, x1, columns);
+                    match s.style {
+                        LineStyle::Solid => chart
+                            .draw_series(LineSeries::new(points, stroke))
+                            .map(|_| ()),
+                        LineStyle::Dashed => chart
+                            .draw_series(DashedLineSeries::new(points, 8, 5, stroke))
+                            .map(|_| ()),
+                        LineStyle::Dotted => chart
+                            .draw_series(DashedLineSeries::new(points, 2, 4, stroke))
+                            .map(|_| ()),
+                    }
+                    .map_err(PlotError::draw)?;
+                }
+                legend_entries.push((Some(colour), s.name.clone(), s.style));
+            }
         }
-    }
-    Ok(())
-}
-
-/// The extent of the finite values, merged into `acc`.
-fn extent(values: &[f64], acc: (f64, f64)) -> (f64, f64) {
-    values
-        .iter()
-        .filter(|v| v.is_finite())
-        .fold(acc, |(lo, hi), &v| (lo.min(v), hi.max(v)))
-}
-
-/// The extent of the finite ys whose x lies in [x_min, x_max], merged into `acc`.
-fn extent_within(xs: &[f64], ys: &[f64], x_min: f64, x_max: f64, acc: (f64, f64)) -> (f64, f64) {
-    xs.iter()
-        .zip(ys)
-        .filter(|(x, y)| x.is_finite() && y.is_finite() && **x >= x_min && **x <= x_max)
-        .fold(acc, |(lo, hi), (_, &y)| (lo.min(y), hi.max(y)))
-}
-
-/// Draws the plot frame `(left, top, width, height)` (px) and the y ticks of `axis` at the pixel
-/// rows `y_to_px(tick)`, with their labels left of the frame. Shared by line and bar charts.
-pub(super) fn draw_frame_and_y_ticks(
-    svg: &mut Svg,
-    (left, top, width, height): (f64, f64, f64, f64),
-    axis: &Axis,
-    y_to_px: impl Fn(f64) -> f64,
-) {
-    svg.rect(left, top, width, height, "none", Some(style::FRAME));
-    for (t, label) in axis.ticks.iter().zip(&axis.labels) {
-        let y = y_to_px(*t);
-        svg.line(
-            left - style::TICK_LENGTH,
-            y,
-            left,
-            y,
-            style::FRAME,
-            1.0,
-            None,
-        );
-        svg.text(
-            left - style::TICK_LENGTH - 3.0,
-            y + 0.35 * style::TICK_SIZE,
-            label,
-            style::TICK_SIZE,
-            Anchor::End,
-            false,
-            0.0,
-            style::TEXT,
-        );
+        canvas::draw_legend(&legend, &legend_entries, 22)
     }
 }

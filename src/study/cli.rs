@@ -178,7 +178,7 @@ pub fn table(outcomes: &[&CaseOutcome]) -> String {
     out.push_str(
         "ζ: equivalent damping ratio of the (wet) 2-node mode from its free decay (envelope fit; log decrement beside it; ζ lat: lateral 2-node).\n\
          energy: work done by the loads + initial mechanical energy. balance: ledger balance error over that energy.\n\
-         M_mid: peak vertical bending moment amidships.\n",
+         M_mid: peak vertical bending moment at x = L/2 (linear between the two stations around it).\n",
     );
     out
 }

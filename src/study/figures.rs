@@ -1,10 +1,51 @@
-//! Static figures of a study (SVG), for a report without the viewer: the 2-node modal
-//! coordinate, the bubble radius, the bending moment amidships, the energy dissipated per
-//! mechanism over time, and the budget bar chart.
+//! Static figures of a study, as SVG and PNG, for a report without the viewer: the 2-node
+//! modal coordinates, the bubble radius, the bending moment at x = L/2, the energy dissipated
+//! per mechanism over time, and the budget bar chart. Every mechanism keeps its colour across
+//! figures; a case that did not complete is named as such.
 
 use super::runner::CaseOutcome;
-use crate::plot::{BarChart, LinePlot, PlotError};
+use crate::plot::{mechanism_colour, BarChart, LinePlot, PlotError};
 use std::path::{Path, PathBuf};
+
+/// The name of a case in a legend: `name`, or `name (failed at step N)`.
+fn legend_name(o: &CaseOutcome) -> String {
+    match &o.summary.failure {
+        Some(f) => format!("{} ({})", o.summary.name, f.table_cell()),
+        None => o.summary.name.clone(),
+    }
+}
+
+/// Writes `<stem>.svg` and `<stem>.png`.
+fn write_both(
+    figures: &Path,
+    stem: &str,
+    write: impl Fn(&Path) -> Result<(), PlotError>,
+    written: &mut Vec<PathBuf>,
+) -> Result<(), PlotError> {
+    for ext in ["svg", "png"] {
+        let path = figures.join(format!("{stem}.{ext}"));
+        write(&path)?;
+        written.push(path);
+    }
+    Ok(())
+}
+
+fn modal_plot(study: &str, outcomes: &[&CaseOutcome], mode: &str, title: &str) -> Option<LinePlot> {
+    let mut plot = LinePlot::new(format!("{study}: {title}"))
+        .x_label("time (s)")
+        .y_label("q = φᵀMx (√kg·m)");
+    let mut any = false;
+    for o in outcomes {
+        let h = &o.histories;
+        if let Some(k) = h.modal_names.iter().position(|n| n == mode) {
+            if h.modal[k].iter().any(|q| q.abs() > 1e-9) {
+                plot = plot.series(legend_name(o), &h.time_s, &h.modal[k]);
+                any = true;
+            }
+        }
+    }
+    any.then_some(plot)
+}
 
 /// Writes the figures of a study into `<dir>/figures/`; returns the files written.
 pub fn write_figures(
@@ -19,66 +60,30 @@ pub fn write_figures(
     if outcomes.is_empty() {
         return Ok(written);
     }
-    // 2-node modal coordinate, every case overlaid
-    let mut plot = LinePlot::new(format!("{study}: vertical 2-node modal coordinate"))
-        .x_label("time (s)")
-        .y_label("q₂ = φᵀMx (√kg·m)");
-    for o in outcomes {
-        if let Some(k) = o
-            .histories
-            .modal_names
-            .iter()
-            .position(|n| n == "vertical_2node")
-        {
-            plot = plot.series(
-                o.summary.name.clone(),
-                &o.histories.time_s,
-                &o.histories.modal[k],
-            );
+    for (mode, stem, title) in [
+        (
+            "vertical_2node",
+            "modal_2node",
+            "vertical 2-node modal coordinate",
+        ),
+        (
+            "lateral_2node",
+            "modal_lateral_2node",
+            "lateral 2-node modal coordinate",
+        ),
+    ] {
+        if let Some(plot) = modal_plot(study, outcomes, mode, title) {
+            write_both(&figures, stem, |p| plot.write(p), &mut written)?;
         }
     }
-    let path = figures.join("modal_2node.svg");
-    plot.write_svg(&path)?;
-    written.push(path);
 
-    // lateral 2-node, where it moves
-    let lateral: Vec<&&CaseOutcome> = outcomes
-        .iter()
-        .filter(|o| {
-            o.histories
-                .modal_names
-                .iter()
-                .position(|n| n == "lateral_2node")
-                .is_some_and(|k| o.histories.modal[k].iter().any(|q| q.abs() > 1e-9))
-        })
-        .collect();
-    if !lateral.is_empty() {
-        let mut plot = LinePlot::new(format!("{study}: lateral 2-node modal coordinate"))
-            .x_label("time (s)")
-            .y_label("q (√kg·m)");
-        for o in lateral {
-            if let Some(k) = o
-                .histories
-                .modal_names
-                .iter()
-                .position(|n| n == "lateral_2node")
-            {
-                plot = plot.series(
-                    o.summary.name.clone(),
-                    &o.histories.time_s,
-                    &o.histories.modal[k],
-                );
-            }
-        }
-        let path = figures.join("modal_lateral_2node.svg");
-        plot.write_svg(&path)?;
-        written.push(path);
-    }
-
-    // bending moment amidships
-    let mut plot = LinePlot::new(format!("{study}: vertical bending moment amidships"))
-        .x_label("time (s)")
-        .y_label("M (MN·m)");
+    // bending moment at x = L/2
+    let x_mid = outcomes[0].histories.midship_x_m;
+    let mut plot = LinePlot::new(format!(
+        "{study}: vertical bending moment at x = L/2 = {x_mid:.2} m"
+    ))
+    .x_label("time (s)")
+    .y_label("M (MN·m)");
     for o in outcomes {
         let m: Vec<f64> = o
             .histories
@@ -86,36 +91,63 @@ pub fn write_figures(
             .iter()
             .map(|v| v / 1e6)
             .collect();
-        plot = plot.series(o.summary.name.clone(), &o.histories.time_s, &m);
+        plot = plot.series(legend_name(o), &o.histories.time_s, &m);
     }
-    let path = figures.join("bending_moment_midship.svg");
-    plot.write_svg(&path)?;
-    written.push(path);
+    write_both(
+        &figures,
+        "bending_moment_midship",
+        |p| plot.write(p),
+        &mut written,
+    )?;
 
-    // bubble radius (once: the cases share a charge or differ little)
+    // bubble radius: one line per distinct bubble history, named after the charge when all
+    // cases share it
     let with_bubble: Vec<&&CaseOutcome> = outcomes
         .iter()
         .filter(|o| !o.histories.bubble_radius_m.is_empty())
         .collect();
     if !with_bubble.is_empty() {
+        let mut distinct: Vec<&&CaseOutcome> = Vec::new();
+        for o in &with_bubble {
+            let same = |d: &&&CaseOutcome| {
+                let (a, b) = (&d.histories, &o.histories);
+                let n = a.bubble_radius_m.len().min(b.bubble_radius_m.len());
+                a.bubble_radius_m[..n] == b.bubble_radius_m[..n]
+            };
+            if !distinct.iter().any(same) {
+                distinct.push(o);
+            }
+        }
+        // the longest history of each distinct bubble (a failed case stops early)
         let mut plot = LinePlot::new(format!("{study}: bubble radius"))
             .x_label("time (s)")
             .y_label("radius (m)");
-        let mut seen: Vec<Vec<f64>> = Vec::new();
-        for o in with_bubble {
-            if seen.iter().any(|s| s == &o.histories.bubble_radius_m) {
-                continue;
-            }
-            seen.push(o.histories.bubble_radius_m.clone());
+        let one = distinct.len() == 1;
+        for d in &distinct {
+            let longest = with_bubble
+                .iter()
+                .filter(|o| {
+                    let n = o
+                        .histories
+                        .bubble_radius_m
+                        .len()
+                        .min(d.histories.bubble_radius_m.len());
+                    o.histories.bubble_radius_m[..n] == d.histories.bubble_radius_m[..n]
+                })
+                .max_by_key(|o| o.histories.bubble_radius_m.len())
+                .unwrap_or(d);
+            let name = if one {
+                "bubble (every case)".to_string()
+            } else {
+                format!("bubble of {}", longest.summary.name)
+            };
             plot = plot.series(
-                o.summary.name.clone(),
-                &o.histories.time_s,
-                &o.histories.bubble_radius_m,
+                name,
+                &longest.histories.time_s,
+                &longest.histories.bubble_radius_m,
             );
         }
-        let path = figures.join("bubble_radius.svg");
-        plot.write_svg(&path)?;
-        written.push(path);
+        write_both(&figures, "bubble_radius", |p| plot.write(p), &mut written)?;
     }
 
     // energy dissipated per mechanism, one figure per case that dissipates
@@ -129,32 +161,35 @@ pub fn write_figures(
         }
         let mut plot = LinePlot::new(format!(
             "{}: energy dissipated per mechanism",
-            o.summary.name
+            legend_name(o)
         ))
         .x_label("time (s)")
         .y_label("energy (kJ)");
         for k in dissipating {
             let e: Vec<f64> = h.energy_j[k].iter().map(|v| v / 1e3).collect();
-            plot = plot.series(h.energy_names[k].clone(), &h.time_s, &e);
+            let name = &h.energy_names[k];
+            plot = plot.coloured_series(name.clone(), &h.time_s, &e, mechanism_colour(name));
         }
-        let file = format!("energy_{}.svg", o.summary.name.replace('/', "_"));
-        let path = figures.join(file);
-        plot.write_svg(&path)?;
-        written.push(path);
+        let stem = format!("energy_{}", o.summary.name.replace('/', "_"));
+        write_both(&figures, &stem, |p| plot.write(p), &mut written)?;
     }
 
     // the budget: % of the input dissipated by each mechanism, per case
     let mechanisms = super::cli::mechanisms(outcomes);
     if !mechanisms.is_empty() {
-        let names: Vec<String> = outcomes.iter().map(|o| o.summary.name.clone()).collect();
+        let names: Vec<String> = outcomes.iter().map(|o| legend_name(o)).collect();
         let mut chart = BarChart::new(format!("{study}: energy dissipated by each mechanism"))
-            .y_label("% of the energy given to the hull")
+            .value_label("% of the energy given to the hull")
             .categories(&names)
             .stacked();
         for m in &mechanisms {
             let values: Vec<f64> = outcomes
                 .iter()
                 .map(|o| {
+                    if o.summary.failure.is_some() {
+                        // no budget from a run that did not finish
+                        return f64::NAN;
+                    }
                     o.summary
                         .dissipated_percent
                         .get(m)
@@ -163,12 +198,9 @@ pub fn write_figures(
                         .max(0.0)
                 })
                 .collect();
-            chart = chart.series(m.clone(), &values);
+            chart = chart.coloured_series(m.clone(), &values, mechanism_colour(m));
         }
-        let width = (160.0 + 70.0 * names.len() as f64).max(800.0);
-        let path = figures.join("damping_budget.svg");
-        chart.size(width, 560.0).write_svg(&path)?;
-        written.push(path);
+        write_both(&figures, "damping_budget", |p| chart.write(p), &mut written)?;
     }
     Ok(written)
 }

@@ -87,9 +87,11 @@ pub struct Histories {
     pub modal: Vec<Vec<f64>>,
     /// Names of the modal coordinates.
     pub modal_names: Vec<String>,
-    /// Vertical bending moment at the midship station, N·m.
+    /// Where "midship" is: x = L/2 from the first station, m.
+    pub midship_x_m: f64,
+    /// Vertical bending moment at x = L/2 (linear between the two stations around it), N·m.
     pub midship_vertical_moment_nm: Vec<f64>,
-    /// Lateral bending moment at the midship station, N·m.
+    /// Lateral bending moment at x = L/2 (linear between the two stations around it), N·m.
     pub midship_lateral_moment_nm: Vec<f64>,
     /// Station positions, m.
     pub station_x_m: Vec<f64>,
@@ -115,7 +117,8 @@ pub struct Histories {
 pub struct StudyProbe {
     hull: Arc<Hull>,
     projections: Vec<ModalProjection>,
-    midship: usize,
+    /// The stations around x = L/2 and the weight of the second: M = (1 − w) M_a + w M_b.
+    midship: (usize, usize, f64),
     bubble_scalar: Option<(usize, usize)>,
     energy_components: Vec<usize>,
     /// The histories so far.
@@ -130,7 +133,7 @@ impl StudyProbe {
         velocity_nodes: Vec<usize>,
     ) -> Self {
         let n = hull.node_count();
-        let histories = Histories {
+        let mut histories = Histories {
             modal: vec![Vec::new(); projections.len()],
             modal_names: projections.iter().map(|p| p.name.clone()).collect(),
             station_x_m: hull.node_x(),
@@ -148,8 +151,10 @@ impl StudyProbe {
             velocity_nodes,
             ..Default::default()
         };
+        let midship = midship_interpolation(&hull.node_x());
+        histories.midship_x_m = hull.node_x()[0] + 0.5 * hull.length();
         Self {
-            midship: hull.midship_node(),
+            midship,
             hull,
             projections,
             bubble_scalar: None,
@@ -165,10 +170,11 @@ impl StudyProbe {
             h.modal[k].push(p.project(e.x));
         }
         let loads = self.hull.section_loads(e.x);
+        let (a, b, w) = self.midship;
         h.midship_vertical_moment_nm
-            .push(loads[self.midship].vertical_moment_nm);
+            .push((1.0 - w) * loads[a].vertical_moment_nm + w * loads[b].vertical_moment_nm);
         h.midship_lateral_moment_nm
-            .push(loads[self.midship].lateral_moment_nm);
+            .push((1.0 - w) * loads[a].lateral_moment_nm + w * loads[b].lateral_moment_nm);
         for (i, l) in loads.iter().enumerate() {
             h.vertical_moment_envelope_nm[i] =
                 h.vertical_moment_envelope_nm[i].max(l.vertical_moment_nm.abs());
@@ -239,5 +245,44 @@ impl Observer for StudyProbe {
     fn on_step(&mut self, e: &StepEvent) -> Result<(), ObserverError> {
         self.record(e);
         Ok(())
+    }
+}
+
+/// The stations `(a, b)` around x = L/2 of stations at `x` (ascending) and the weight `w` of
+/// `b` in a linear interpolation.
+fn midship_interpolation(x: &[f64]) -> (usize, usize, f64) {
+    let (Some(first), Some(last)) = (x.first(), x.last()) else {
+        return (0, 0, 0.0);
+    };
+    let mid = 0.5 * (first + last);
+    for i in 1..x.len() {
+        if x[i] >= mid {
+            let span = x[i] - x[i - 1];
+            let w = if span > 0.0 {
+                (mid - x[i - 1]) / span
+            } else {
+                0.0
+            };
+            return (i - 1, i, w.clamp(0.0, 1.0));
+        }
+    }
+    (x.len() - 1, x.len() - 1, 0.0)
+}
+
+#[cfg(test)]
+mod midship_tests {
+    use super::midship_interpolation;
+
+    #[test]
+    fn midship_is_interpolated_at_half_length() {
+        // 0, 10, 30, 40: L/2 = 20 lies halfway between 10 and 30
+        assert_eq!(midship_interpolation(&[0.0, 10.0, 30.0, 40.0]), (1, 2, 0.5));
+        // on a station: its own value
+        let (a, b, w) = midship_interpolation(&[0.0, 10.0, 20.0]);
+        assert_eq!((1.0 - w) * [0.0, 1.0, 2.0][a] + w * [0.0, 1.0, 2.0][b], 1.0);
+        // offset hull: 5 … 65, mid 35 between 33.16 and 36.5
+        let (a, b, w) = midship_interpolation(&[5.0, 33.16, 36.5, 65.0]);
+        assert_eq!((a, b), (1, 2));
+        assert!((33.16 + w * (36.5 - 33.16) - 35.0).abs() < 1e-12);
     }
 }
