@@ -233,6 +233,7 @@ impl Figure for BarChart {
         let n = self.categories.len().max(1);
         let mut chart = ChartBuilder::on(&plot)
             .margin_right(20)
+            .margin_left(12)
             .margin_top(8)
             .x_label_area_size(50)
             .y_label_area_size(label_px.min(self.width_px / 2))

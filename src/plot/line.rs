@@ -339,6 +339,7 @@ impl Figure for LinePlot {
                     6
                 })
                 .margin_right(16)
+                .margin_left(12)
                 .x_label_area_size(if index == last { 48 } else { 26 })
                 .y_label_area_size(92)
                 .build_cartesian_2d(x0..x1, y0..y1)

@@ -27,4 +27,4 @@ mod tests;
 pub use bar::BarChart;
 pub use error::PlotError;
 pub use line::LinePlot;
-pub use style::{colour, mechanism_colour, LineStyle, PALETTE};
+pub use style::{colour, mechanism_colour, LineStyle, MechanismColours, PALETTE};

@@ -24,9 +24,13 @@ pub fn colour(index: usize) -> RGBColor {
 
 /// The one colour of each damping mechanism, the same in every figure: matched by the first
 /// keyword of the table that the mechanism's `model/component` name contains.
-const MECHANISMS: [(&str, RGBColor); 14] = [
+const MECHANISMS: [(&str, RGBColor); 17] = [
+    ("modal_subsystem", RGBColor(0xc5, 0xb0, 0xd5)),
     ("modal", RGBColor(0x1f, 0x77, 0xb4)),
+    ("rayleigh_damping/mass", RGBColor(0x9e, 0xda, 0xe5)),
+    ("rayleigh_damping/stiffness", RGBColor(0x17, 0xbe, 0xcf)),
     ("rayleigh", RGBColor(0x17, 0xbe, 0xcf)),
+    ("stiffness_damping", RGBColor(0x94, 0x67, 0xbd)),
     ("stiffness_proportional", RGBColor(0x94, 0x67, 0xbd)),
     ("hysteretic", RGBColor(0x8c, 0x56, 0x4b)),
     ("coulomb", RGBColor(0xd6, 0x27, 0x28)),
@@ -37,7 +41,6 @@ const MECHANISMS: [(&str, RGBColor); 14] = [
     ("sprung", RGBColor(0xff, 0xbb, 0x78)),
     ("slosh", RGBColor(0xe3, 0x77, 0xc2)),
     ("tank", RGBColor(0xe3, 0x77, 0xc2)),
-    ("modal_subsystem", RGBColor(0xc5, 0xb0, 0xd5)),
     ("hull", RGBColor(0x7f, 0x7f, 0x7f)),
 ];
 
@@ -63,6 +66,56 @@ pub fn mechanism_colour(name: &str) -> RGBColor {
         (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
     });
     OTHER[(hash % OTHER.len() as u64) as usize]
+}
+
+/// The colours of a set of mechanisms (every mechanism of a study's figures): the table's
+/// colour for each mechanism it knows, and for the others distinct colours not yet taken, in
+/// name order — so within one study every mechanism has its own colour, the same in every
+/// figure.
+#[derive(Debug, Clone, Default)]
+pub struct MechanismColours {
+    assigned: Vec<(String, RGBColor)>,
+}
+
+impl MechanismColours {
+    /// Colours for `names` (duplicates ignored).
+    pub fn new<'a>(names: impl IntoIterator<Item = &'a str>) -> Self {
+        let mut names: Vec<&str> = names.into_iter().collect();
+        names.sort_unstable();
+        names.dedup();
+        let mut assigned: Vec<(String, RGBColor)> = Vec::new();
+        let mut unknown = Vec::new();
+        for name in names {
+            match MECHANISMS.iter().find(|(k, _)| name.contains(k)) {
+                Some((_, c)) if !assigned.iter().any(|(_, a)| a == c) => {
+                    assigned.push((name.to_string(), *c))
+                }
+                _ => unknown.push(name),
+            }
+        }
+        let pool = OTHER
+            .iter()
+            .chain(MECHANISMS.iter().map(|(_, c)| c))
+            .chain(PALETTE.iter());
+        let mut free = pool
+            .filter(|c| !assigned.iter().any(|(_, a)| a == *c))
+            .copied()
+            .collect::<Vec<_>>();
+        free.dedup();
+        for (k, name) in unknown.into_iter().enumerate() {
+            let colour = free.get(k).copied().unwrap_or_else(|| colour(k));
+            assigned.push((name.to_string(), colour));
+        }
+        Self { assigned }
+    }
+
+    /// The colour of `name` (the fixed table's, if it was not in the set).
+    pub fn get(&self, name: &str) -> RGBColor {
+        self.assigned
+            .iter()
+            .find(|(n, _)| n == name)
+            .map_or_else(|| mechanism_colour(name), |(_, c)| *c)
+    }
 }
 
 /// Text colour.

@@ -103,8 +103,9 @@ fn bars_name_every_category_in_full() {
 fn each_mechanism_has_one_distinct_colour() {
     let mechanisms = [
         "modal_damping/viscous",
-        "rayleigh_damping/viscous",
-        "stiffness_proportional_damping/viscous",
+        "rayleigh_damping/mass_proportional",
+        "rayleigh_damping/stiffness_proportional",
+        "stiffness_damping/viscous",
         "hysteretic/material",
         "coulomb_friction/friction",
         "hydro/drag",

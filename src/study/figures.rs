@@ -4,7 +4,7 @@
 //! figures; a case that did not complete is named as such.
 
 use super::runner::CaseOutcome;
-use crate::plot::{mechanism_colour, BarChart, LinePlot, PlotError};
+use crate::plot::{BarChart, LinePlot, MechanismColours, PlotError};
 use std::path::{Path, PathBuf};
 
 /// The name of a case in a legend: `name`, or `name (failed at step N)`.
@@ -150,6 +150,17 @@ pub fn write_figures(
         write_both(&figures, "bubble_radius", |p| plot.write(p), &mut written)?;
     }
 
+    // one colour per mechanism, the same in every figure of the study
+    let colours = MechanismColours::new(
+        outcomes
+            .iter()
+            .flat_map(|o| o.histories.energy_names.iter().map(String::as_str))
+            .chain(
+                outcomes
+                    .iter()
+                    .flat_map(|o| o.summary.dissipated_percent.keys().map(String::as_str)),
+            ),
+    );
     // energy dissipated per mechanism, one figure per case that dissipates
     for o in outcomes {
         let h = &o.histories;
@@ -168,7 +179,7 @@ pub fn write_figures(
         for k in dissipating {
             let e: Vec<f64> = h.energy_j[k].iter().map(|v| v / 1e3).collect();
             let name = &h.energy_names[k];
-            plot = plot.coloured_series(name.clone(), &h.time_s, &e, mechanism_colour(name));
+            plot = plot.coloured_series(name.clone(), &h.time_s, &e, colours.get(name));
         }
         let stem = format!("energy_{}", o.summary.name.replace('/', "_"));
         write_both(&figures, &stem, |p| plot.write(p), &mut written)?;
@@ -198,7 +209,7 @@ pub fn write_figures(
                         .max(0.0)
                 })
                 .collect();
-            chart = chart.coloured_series(m.clone(), &values, mechanism_colour(m));
+            chart = chart.coloured_series(m.clone(), &values, colours.get(m));
         }
         write_both(&figures, "damping_budget", |p| chart.write(p), &mut written)?;
     }
