@@ -212,6 +212,34 @@ pub fn write_figures(
             chart = chart.coloured_series(m.clone(), &values, colours.get(m));
         }
         write_both(&figures, "damping_budget", |p| chart.write(p), &mut written)?;
+        // the whipping share: all dissipation beside the part taken from the vertical and
+        // lateral bending modes (the rest is axial, torsion, rigid motion and devices' DOF)
+        let share = |o: &&CaseOutcome, whipping: bool| {
+            if o.summary.failure.is_some() {
+                return f64::NAN;
+            }
+            let values = if whipping {
+                &o.summary.whipping_dissipated_percent
+            } else {
+                &o.summary.dissipated_percent
+            };
+            values.values().sum::<f64>().max(0.0)
+        };
+        let total: Vec<f64> = outcomes.iter().map(|o| share(o, false)).collect();
+        let whipping: Vec<f64> = outcomes.iter().map(|o| share(o, true)).collect();
+        let chart = BarChart::new(format!(
+            "{study}: energy dissipated, all modes and whipping (vertical + lateral bending) modes"
+        ))
+        .value_label("% of the energy given to the hull")
+        .categories(&names)
+        .series("all modes", &total)
+        .series("whipping modes", &whipping);
+        write_both(
+            &figures,
+            "damping_budget_whipping",
+            |p| chart.write(p),
+            &mut written,
+        )?;
     }
     Ok(written)
 }

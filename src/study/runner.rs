@@ -8,6 +8,7 @@ use crate::damping::ModeRef;
 use crate::force::EnergyRole;
 use crate::identification::{identify_damping, DecaySettings};
 use crate::modal::ModeKind;
+use crate::modal_energy::{ModalEnergyLedger, ModalEnergySplit};
 use crate::recording::{
     ModalCoordinate, ProgressObserver, Recorder, RecordingContext, RecordingSettings, RunDirectory,
 };
@@ -104,6 +105,15 @@ pub struct CaseSummary {
     pub dissipated_j: BTreeMap<String, f64>,
     /// The same in % of the energy given to the structure (work input + initial energy).
     pub dissipated_percent: BTreeMap<String, f64>,
+    /// The part of each mechanism's dissipation taken from the whipping (vertical and lateral
+    /// bending) modes of the hull, in % of the energy given: its dissipation times the whipping
+    /// share of its work on the hull's DOF (for a hull-only dissipative component exactly its
+    /// work in those modes); a device's components share the whipping share of the energy the
+    /// whole device draws from the hull.
+    pub whipping_dissipated_percent: BTreeMap<String, f64>,
+    /// Every component's absorbed work split into the hull's modes (wet when there is water)
+    /// and their kinds, and the devices' own DOF (see [`crate::modal_energy`]).
+    pub modal_energy: ModalEnergySplit,
     /// Kinetic energy at the end, J.
     pub final_kinetic_j: f64,
     /// Potential energy at the end, J.
@@ -173,6 +183,54 @@ fn identification_start(header: &StudyHeader, scenario: &Scenario) -> f64 {
     start
 }
 
+/// The part of each mechanism's dissipation (J) drawn from the hull's whipping modes.
+///
+/// A hull-only component (damping, hydro) draws it from the modes it works on: its dissipation
+/// times the whipping share of its work on the hull's DOF. A device (a model with DOF of its
+/// own) draws energy from the hull through all its components together — the spring may
+/// carry the whipping energy across that the damper then dissipates — so every component of it
+/// gets the whipping share of the whole device's work on the hull's DOF.
+fn whipping_dissipation(
+    split: &ModalEnergySplit,
+    dissipated_j: &BTreeMap<String, f64>,
+) -> BTreeMap<String, f64> {
+    use crate::modal_energy::ModeGroup;
+    let model_of = |name: &str| name.split('/').next().unwrap_or("").to_string();
+    // per model: (whipping work on the hull, all work on the hull, has own DOF)
+    let mut models: BTreeMap<String, (f64, f64, bool)> = BTreeMap::new();
+    for c in &split.components {
+        let entry = models.entry(model_of(&c.name)).or_default();
+        let devices = c.per_group_j[&ModeGroup::Devices];
+        let whipping: f64 = c
+            .per_group_j
+            .iter()
+            .filter(|(g, _)| g.is_whipping())
+            .map(|(_, v)| v)
+            .sum();
+        entry.0 += whipping;
+        entry.1 += c.total_j - devices;
+        entry.2 |= devices != 0.0;
+    }
+    split
+        .components
+        .iter()
+        .filter_map(|c| {
+            let dissipated = *dissipated_j.get(&c.name)?;
+            let (whip, hull, device) = models[&model_of(&c.name)];
+            let fraction = if device {
+                if hull != 0.0 {
+                    whip / hull
+                } else {
+                    0.0
+                }
+            } else {
+                c.whipping_fraction.unwrap_or(0.0)
+            };
+            Some((c.name.clone(), fraction * dissipated))
+        })
+        .collect()
+}
+
 /// Runs one case.
 pub fn run_case(
     study: &str,
@@ -194,6 +252,12 @@ pub fn run_case(
         (Some(m), Some(w)) => (m.clone(), w.clone()),
         _ => (scenario.dry_modes.clone(), hull.mass().to_dense()),
     };
+    let basis = if scenario.wet_modes.is_some() {
+        "wet"
+    } else {
+        "dry"
+    };
+    let mut modal_ledger = ModalEnergyLedger::new(basis, &modes, &mass);
     let projections: Vec<ModalProjection> = IDENTIFIED
         .iter()
         .filter_map(|r| {
@@ -246,7 +310,10 @@ pub fn run_case(
         ProgressObserver::hidden()
     };
     let report = {
-        let mut observers = Observers::new().with(&mut probe).with(&mut progress);
+        let mut observers = Observers::new()
+            .with(&mut probe)
+            .with(&mut modal_ledger)
+            .with(&mut progress);
         if let Some(r) = recorder.as_mut() {
             observers = observers.with(r as &mut dyn Observer);
         }
@@ -314,9 +381,15 @@ pub fn run_case(
             dissipated_j.insert(c.name.clone(), c.dissipated_j);
         }
     }
+    let percent = |v: f64| if given > 0.0 { 100.0 * v / given } else { 0.0 };
     let dissipated_percent = dissipated_j
         .iter()
-        .map(|(k, v)| (k.clone(), if given > 0.0 { 100.0 * v / given } else { 0.0 }))
+        .map(|(k, v)| (k.clone(), percent(*v)))
+        .collect();
+    let modal_energy = modal_ledger.split();
+    let whipping_dissipated_percent = whipping_dissipation(&modal_energy, &dissipated_j)
+        .into_iter()
+        .map(|(k, v)| (k, percent(v)))
         .collect();
     let peak = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let (env_max, env_x) = histories
@@ -343,6 +416,8 @@ pub fn run_case(
         initial_mechanical_j: e.initial_mechanical_j,
         dissipated_j,
         dissipated_percent,
+        whipping_dissipated_percent,
+        modal_energy,
         final_kinetic_j: e.kinetic_j,
         final_potential_j: e.potential_j,
         balance_error_relative: e.balance_error_relative,
