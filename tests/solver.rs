@@ -582,6 +582,11 @@ fn full_newton_converges_quadratically() {
 /// - Default submarine with modal damping and four Coulomb joints (200 steps): full
 ///   442 / 442 / 642, modified 849 / 33 / 1049. (Were 472 / 472 / 672 and 570 / 54 / 770
 ///   with the shear-only beam before the default hull gained rotary inertia, issue 10.)
+///
+/// None of these moved when the step was split into named parts with a pluggable convergence
+/// test, the model's force floor F₀ was added (these cases' force scales are far above it),
+/// and line-search halvings became a count inside their iteration (they still cost one
+/// residual evaluation each, counted here as before).
 #[test]
 fn frozen_solver_counters() {
     let counters = |r: &whipsim::solver::RunReport| {

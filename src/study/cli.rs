@@ -79,6 +79,11 @@ pub fn table(outcomes: &[&CaseOutcome]) -> String {
     let zeta = |z: Option<f64>| z.map_or("—".to_string(), |z| format!("{:.3} %", 100.0 * z));
     for o in outcomes {
         let s = &o.summary;
+        if let Some(f) = &s.failure {
+            // no peaks or ratios from a run that did not finish
+            out.push_str(&format!("{:<width$} {}\n", s.name, f.table_cell()));
+            continue;
+        }
         let find = |mode: &str| s.identification.iter().find(|i| i.mode == mode);
         let mut parts: Vec<(&String, f64)> = s
             .dissipated_percent
@@ -128,7 +133,7 @@ pub fn table(outcomes: &[&CaseOutcome]) -> String {
     out.push_str(
         "ζ: equivalent damping ratio of the (wet) 2-node mode from its free decay (envelope fit; log decrement beside it; ζ lat: lateral 2-node).\n\
          energy: work done by the loads + initial mechanical energy. balance: ledger balance error over that energy.\n\
-         M_mid: peak vertical bending moment amidships.\n\
+         M_mid: peak vertical bending moment at x = L/2 (linear between the two stations around it).\n\
          dissip %: all mechanisms' dissipation in % of that energy; whip %: the part of it taken from the hull's whipping \
          (vertical and lateral bending) modes, the rest from axial, torsion and rigid motion and the devices' own DOF.\n",
     );
@@ -153,6 +158,8 @@ pub fn table_json(outcomes: &[&CaseOutcome]) -> serde_json::Value {
                 let s = &o.summary;
                 serde_json::json!({
                     "name": s.name,
+                    "status": s.status,
+                    "failure": s.failure,
                     "zeta_2node": s.zeta_2node,
                     "dissipated_percent": s.dissipated_percent,
                     "whipping_dissipated_percent": s.whipping_dissipated_percent,
@@ -214,7 +221,10 @@ pub fn run_study_file(args: &StudyArgs, file: &StudyFile) -> anyhow::Result<()> 
     );
     let (run_id, outcomes) = run_study(file, &options, stop)?;
     let ok: Vec<&CaseOutcome> = outcomes.iter().filter_map(|o| o.as_ref().ok()).collect();
-    let errors: Vec<&String> = outcomes.iter().filter_map(|o| o.as_ref().err()).collect();
+    let errors: Vec<String> = outcomes
+        .iter()
+        .filter_map(|o| o.as_ref().err().cloned())
+        .collect();
     let dir = study_dir(&options, &file.study.name, &run_id);
     let summary = serde_json::json!({
         "study": file.study.name,
@@ -267,20 +277,35 @@ pub fn run_study_file(args: &StudyArgs, file: &StudyFile) -> anyhow::Result<()> 
         }
         println!("summary: {}", dir.join("summary.json").display());
     }
-    for e in &errors {
+    exit_if_failed(&ok, &errors);
+    Ok(())
+}
+
+/// Prints one line per case that failed to start or did not complete and ends the program
+/// with status 1 (no backtrace: a failed case is a result, not a crash).
+pub(crate) fn exit_if_failed(ok: &[&CaseOutcome], errors: &[String]) {
+    for e in errors {
         eprintln!("error: {e}");
     }
-    let failed: Vec<&str> = ok
+    let failed: Vec<&CaseOutcome> = ok
         .iter()
-        .filter(|o| o.summary.status != "completed")
-        .map(|o| o.summary.name.as_str())
+        .copied()
+        .filter(|o| o.summary.failure.is_some())
         .collect();
-    if !errors.is_empty() || !failed.is_empty() {
-        anyhow::bail!(
-            "{} case(s) did not complete: {}",
-            errors.len() + failed.len(),
-            failed.join(", ")
-        );
+    for o in &failed {
+        if let Some(f) = &o.summary.failure {
+            eprintln!("error: {}", f.line(&o.summary.name));
+        }
     }
-    Ok(())
+    if errors.is_empty() && failed.is_empty() {
+        return;
+    }
+    eprintln!(
+        "error: {} of {} case(s) did not complete",
+        errors.len() + failed.len(),
+        errors.len() + ok.len()
+    );
+    use std::io::Write;
+    std::io::stdout().flush().ok();
+    std::process::exit(1);
 }

@@ -9,6 +9,7 @@ pub mod comparison;
 pub mod config;
 pub mod driver;
 mod embedded;
+pub mod failure;
 pub mod figures;
 pub mod probe;
 pub mod runner;
