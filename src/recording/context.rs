@@ -78,6 +78,8 @@ pub struct RecordingContext {
     pub modal_coordinates: Vec<ModalCoordinate>,
     /// Git revision of the code; default: asked of `git` at the crate's source directory.
     pub git_revision: Option<String>,
+    /// Free surface, sea bed, charge, hull radii and devices for the 3-D view.
+    pub scene: super::scene::Scene,
 }
 
 impl RecordingContext {
@@ -92,6 +94,7 @@ impl RecordingContext {
             section_loads: None,
             modal_coordinates: Vec::new(),
             git_revision: None,
+            scene: super::scene::Scene::default(),
         }
     }
 
@@ -104,6 +107,12 @@ impl RecordingContext {
     /// Sets the hull node positions, m.
     pub fn with_hull(mut self, node_positions_m: Vec<[f64; 3]>) -> Self {
         self.node_positions_m = node_positions_m;
+        self
+    }
+
+    /// Sets the surroundings drawn in the 3-D view.
+    pub fn with_scene(mut self, scene: super::scene::Scene) -> Self {
+        self.scene = scene;
         self
     }
 

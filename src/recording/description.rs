@@ -38,6 +38,10 @@ pub fn describe_run(
         json(serde_json::json!(context.node_positions_m)),
     );
     meta.insert(
+        "scene".into(),
+        serde_json::to_string(&context.scene).unwrap_or_default(),
+    );
+    meta.insert(
         "recording_settings".into(),
         serde_json::to_string(&settings).unwrap_or_default(),
     );
@@ -116,5 +120,6 @@ pub fn describe_run(
             .iter()
             .map(|m| m.name.clone())
             .collect(),
+        scene: context.scene.clone(),
     }
 }

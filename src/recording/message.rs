@@ -286,7 +286,7 @@ impl Layout {
         let mut out = Vec::with_capacity(self.count());
         for &(wire, n) in &self.runs {
             let size = wire.size();
-            if at % size != 0 {
+            if !at.is_multiple_of(size) {
                 at += size - at % size;
             }
             for _ in 0..n {

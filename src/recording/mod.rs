@@ -20,6 +20,7 @@
 //! Only this module names `rerun`, `mcap` and `indicatif`.
 
 mod blueprint;
+mod blueprint_builder;
 pub mod cdr;
 pub mod compare;
 mod context;
@@ -32,16 +33,21 @@ pub mod plan;
 mod progress;
 mod recorder;
 pub mod replay;
+mod rerun_newton;
+mod rerun_scene;
+mod rerun_sections;
 mod rerun_sink;
 mod rerun_stream;
 mod run_dir;
 mod sampler;
+mod scene;
 pub mod schema;
 mod series;
 mod settings;
 mod sink;
 
-pub use blueprint::{default_blueprint, LayoutContent};
+pub use blueprint::{default_layout, newton_layout, send_default_layout, LayoutContent};
+pub use blueprint_builder::{send_layout, Node, ViewSpec};
 pub use context::{ModalCoordinate, RecordingContext, SectionLoads, SectionLoadsFn};
 pub use interrupt::install_interrupt_handler;
 pub use mcap_sink::{time_to_nanos, McapSink, McapStatistics};
@@ -53,6 +59,7 @@ pub use rerun_sink::RerunSink;
 pub use rerun_stream::{APPLICATION_ID, ITERATION_TIMELINE, STEP_TIMELINE, TIME_TIMELINE};
 pub use run_dir::{check_name, RunDirectory};
 pub use sampler::IterationRecord;
+pub use scene::{Scene, SceneCharge, SceneDevice};
 pub use series::{write_series_rrd, Series};
 pub use settings::{RecordingLevel, RecordingSettings, StepRange};
 pub use sink::{Emphasis, EndRecord, RunDescription, Sink, TimeIndex};

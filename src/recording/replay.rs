@@ -53,6 +53,8 @@ pub struct RunMetadata {
     pub deformation_scale: f64,
     /// The resolved configuration.
     pub resolved_config: String,
+    /// The 3-D surroundings (default when the recording predates them).
+    pub scene: super::scene::Scene,
     /// Every entry.
     pub entries: BTreeMap<String, String>,
 }
@@ -83,6 +85,7 @@ impl RunMetadata {
             node_positions_m,
             deformation_scale: get("deformation_scale").parse().unwrap_or(100.0),
             resolved_config: get("resolved_config").to_string(),
+            scene: serde_json::from_str(get("scene")).unwrap_or_default(),
             entries: m.clone(),
         })
     }
@@ -200,7 +203,7 @@ pub(crate) fn replay_into(
     for (k, v) in &meta.entries {
         if !matches!(
             k.as_str(),
-            "resolved_config" | "dof_names" | "node_positions_m" | "models"
+            "resolved_config" | "dof_names" | "node_positions_m" | "models" | "scene"
         ) {
             info.push_str(&format!("| {k} | {v} |\n"));
         }
@@ -230,6 +233,7 @@ pub(crate) fn replay_into(
         deformation_scale: meta.deformation_scale,
         force_arrow_scale_m_per_n: None,
         modes,
+        scene: meta.scene.clone(),
     };
     sink.start(&recorded.plan, &description)?;
     let mut stats = ReplayStatistics::default();

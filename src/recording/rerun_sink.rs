@@ -1,18 +1,23 @@
 //! The Rerun sink: each display group of the plan is one multi-series scalar entity (one series
 //! per label), buffered for a block of steps and sent as columns (`send_columns`), so memory
-//! stays bounded and logging stays cheap; plus the 3-D view of the deformed hull, its load
-//! arrows and the bubble sphere, drawn from the typed state, force and bubble channels.
+//! stays bounded and logging stays cheap; plus the 3-D scene ([`super::rerun_scene`]) drawn
+//! from the typed state, force, section-load and bubble channels.
 
-use super::blueprint::{default_blueprint, LayoutContent};
-use super::plan::{ChannelKey, ChannelPlan, Rate, StateQuantity, BUBBLE_CENTRE, BUBBLE_RADIUS};
+use super::blueprint::{send_default_layout, LayoutContent};
+use super::message::identifier;
+use super::plan::{
+    ChannelKey, ChannelPlan, Rate, StateQuantity, BUBBLE_CENTRE, BUBBLE_FIELDS, BUBBLE_RADIUS,
+};
+use super::rerun_newton::{
+    log10_of, log10_offsets, norms_markdown, residual_tolerance, TOLERANCE_PATH,
+};
+use super::rerun_scene::SceneDrawer;
+use super::rerun_sections::SectionBars;
 use super::rerun_stream::{rerun_error, ITERATION_TIMELINE, STEP_TIMELINE, TIME_TIMELINE};
 use super::settings::RecordingSettings;
 use super::sink::{Emphasis, EndRecord, RunDescription, Sink, TimeIndex};
 use super::RecordingError;
-use rerun::archetypes::{
-    Arrows3D, Ellipsoids3D, LineStrips3D, Scalars, SeriesLines, TextDocument, ViewCoordinates,
-};
-use rerun::components::Radius;
+use rerun::archetypes::{Scalars, SeriesLines, TextDocument};
 use rerun::external::arrow::array::{ArrayRef, Float64Array};
 use rerun::{RecordingStream, SerializedComponentBatch, TimeColumn};
 use std::sync::Arc;
@@ -36,29 +41,7 @@ enum Drawing {
     Displacement,
     Loads,
     Bubble,
-}
-
-#[derive(Debug, Default)]
-struct ShapeColumns {
-    steps: Vec<i64>,
-    times: Vec<f64>,
-    points: Vec<Vec<[f32; 3]>>,
-    arrow_origins: Vec<[f32; 3]>,
-    arrow_vectors: Vec<[f32; 3]>,
-    arrow_lengths: Vec<usize>,
-    arrow_steps: Vec<i64>,
-    arrow_times: Vec<f64>,
-    sphere_steps: Vec<i64>,
-    sphere_times: Vec<f64>,
-    sphere_centres: Vec<[f32; 3]>,
-    sphere_radii: Vec<f32>,
-}
-
-/// The per-step state of the 3-D drawing.
-#[derive(Debug, Default)]
-struct Frame {
-    displacement: Option<Vec<[f64; 3]>>,
-    loads: Option<Vec<[f64; 3]>>,
+    Sections,
 }
 
 /// Writes a plan's channels into one Rerun recording stream, under a path prefix.
@@ -77,12 +60,17 @@ pub struct RerunSink {
     load_parts: Vec<Vec<usize>>,
     part_stride: usize,
     nodes: usize,
-    node_positions_m: Vec<[f64; 3]>,
-    deformation_scale: f64,
-    force_arrow_scale_m_per_n: Option<f64>,
-    hull_length_m: f64,
-    frame: Frame,
-    shapes: ShapeColumns,
+    /// Offset of the vertical moment in a section-loads message, and the station count.
+    moment_offset: usize,
+    stations: usize,
+    scene: Option<SceneDrawer>,
+    sections: Option<SectionBars>,
+    /// The Newton iteration channel, its log10 series (entity, value offset) and the
+    /// tolerance line (entity, log10 value).
+    newton_channel: Option<usize>,
+    log10_targets: Vec<(usize, usize)>,
+    tolerance_line: Option<(usize, f64)>,
+    last_index: Option<TimeIndex>,
     send_blueprint: bool,
     /// Streams live to a viewer too: flush with a timeout so a viewer that is not there (or
     /// went away) never holds the run.
@@ -116,12 +104,14 @@ impl RerunSink {
             load_parts: Vec::new(),
             part_stride: 0,
             nodes: 0,
-            node_positions_m: Vec::new(),
-            deformation_scale: 1.0,
-            force_arrow_scale_m_per_n: None,
-            hull_length_m: 1.0,
-            frame: Frame::default(),
-            shapes: ShapeColumns::default(),
+            moment_offset: 0,
+            stations: 0,
+            scene: None,
+            sections: None,
+            newton_channel: None,
+            log10_targets: Vec::new(),
+            tolerance_line: None,
+            last_index: None,
             send_blueprint: true,
             live,
             finished: false,
@@ -157,98 +147,6 @@ impl RerunSink {
                 &TextDocument::from_markdown(markdown),
             )
             .map_err(|e| rerun_error("text", e))
-    }
-
-    fn log_geometry(&self) -> Result<(), RecordingError> {
-        let err = |e| rerun_error("hull", e);
-        self.rec
-            .log_static(self.path(""), &ViewCoordinates::RIGHT_HAND_Z_UP())
-            .map_err(err)?;
-        if !self.node_positions_m.is_empty() {
-            let strip: Vec<[f32; 3]> = self.node_positions_m.iter().map(to_f32).collect();
-            self.rec
-                .log_static(
-                    self.path("hull/undeformed"),
-                    &LineStrips3D::new([strip])
-                        .with_colors([0x8080_80FFu32])
-                        .with_radii([Radius::new_ui_points(1.0)]),
-                )
-                .map_err(err)?;
-            self.rec
-                .log_static(
-                    self.path("hull/deformed"),
-                    &LineStrips3D::update_fields()
-                        .with_colors([0x2060_E0FFu32])
-                        .with_radii([Radius::new_ui_points(3.0)]),
-                )
-                .map_err(err)?;
-            self.rec
-                .log_static(
-                    self.path("hull/loads"),
-                    &Arrows3D::update_fields()
-                        .with_colors([0xE040_20FFu32])
-                        .with_radii([Radius::new_ui_points(1.5)]),
-                )
-                .map_err(err)?;
-        }
-        self.rec
-            .log_static(
-                self.path("bubble/sphere"),
-                &Ellipsoids3D::update_fields()
-                    .with_colors([0x40A0_FF60u32])
-                    .with_fill_mode(rerun::components::FillMode::Solid),
-            )
-            .map_err(err)
-    }
-
-    fn triples(&self, values: &[f64], offset: usize) -> Vec<[f64; 3]> {
-        let n = self.nodes;
-        (0..n)
-            .map(|node| {
-                [
-                    values.get(offset + node).copied().unwrap_or(0.0),
-                    values.get(offset + n + node).copied().unwrap_or(0.0),
-                    values.get(offset + 2 * n + node).copied().unwrap_or(0.0),
-                ]
-            })
-            .collect()
-    }
-
-    fn push_frame(&mut self, index: &TimeIndex) {
-        let Some(displacement) = self.frame.displacement.take() else {
-            self.frame.loads = None;
-            return;
-        };
-        let s = self.deformation_scale;
-        let positions: Vec<[f32; 3]> = self
-            .node_positions_m
-            .iter()
-            .zip(&displacement)
-            .map(|(p, d)| to_f32(&[p[0] + s * d[0], p[1] + s * d[1], p[2] + s * d[2]]))
-            .collect();
-        if let Some(forces) = self.frame.loads.take() {
-            let largest = forces
-                .iter()
-                .map(|f| (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt())
-                .fold(0.0f64, f64::max);
-            let scale = match self.force_arrow_scale_m_per_n {
-                Some(k) => k,
-                None if largest > 0.0 => 0.1 * self.hull_length_m / largest,
-                None => 0.0,
-            };
-            for (p, f) in positions.iter().zip(&forces) {
-                self.shapes.arrow_origins.push(*p);
-                self.shapes
-                    .arrow_vectors
-                    .push(to_f32(&[scale * f[0], scale * f[1], scale * f[2]]));
-            }
-            self.shapes.arrow_lengths.push(positions.len());
-            self.shapes.arrow_steps.push(index.step);
-            self.shapes.arrow_times.push(index.time_s);
-        }
-        self.shapes.points.push(positions);
-        self.shapes.steps.push(index.step);
-        self.shapes.times.push(index.time_s);
     }
 
     /// Sends everything buffered.
@@ -292,43 +190,11 @@ impl RerunSink {
                 .send_columns(e.path.as_str(), indexes, [column])
                 .map_err(|err| rerun_error(&e.path, err))?;
         }
-        let sh = std::mem::take(&mut self.shapes);
-        if !sh.points.is_empty() {
-            let columns = LineStrips3D::new(sh.points)
-                .columns_of_unit_batches()
-                .map_err(|e| rerun_error("hull", e))?;
-            self.rec
-                .send_columns(
-                    self.path("hull/deformed"),
-                    step_time_columns(sh.steps, sh.times),
-                    columns,
-                )
-                .map_err(|e| rerun_error("hull", e))?;
+        if let Some(scene) = &mut self.scene {
+            scene.flush(&self.rec)?;
         }
-        if !sh.arrow_lengths.is_empty() {
-            let columns = Arrows3D::from_vectors(sh.arrow_vectors)
-                .with_origins(sh.arrow_origins)
-                .columns(sh.arrow_lengths)
-                .map_err(|e| rerun_error("arrows", e))?;
-            self.rec
-                .send_columns(
-                    self.path("hull/loads"),
-                    step_time_columns(sh.arrow_steps, sh.arrow_times),
-                    columns,
-                )
-                .map_err(|e| rerun_error("arrows", e))?;
-        }
-        if !sh.sphere_radii.is_empty() {
-            let columns = Ellipsoids3D::from_centers_and_radii(sh.sphere_centres, sh.sphere_radii)
-                .columns_of_unit_batches()
-                .map_err(|e| rerun_error("bubble", e))?;
-            self.rec
-                .send_columns(
-                    self.path("bubble/sphere"),
-                    step_time_columns(sh.sphere_steps, sh.sphere_times),
-                    columns,
-                )
-                .map_err(|e| rerun_error("bubble", e))?;
+        if let Some(bars) = &mut self.sections {
+            bars.flush(&self.rec)?;
         }
         Ok(())
     }
@@ -347,17 +213,47 @@ impl Sink for RerunSink {
     fn start(&mut self, plan: &ChannelPlan, run: &RunDescription) -> Result<(), RecordingError> {
         self.nodes = plan.nodes;
         self.part_stride = plan.dof_order.len();
-        self.node_positions_m = run.node_positions_m.clone();
-        self.deformation_scale = run.deformation_scale;
-        self.force_arrow_scale_m_per_n = run.force_arrow_scale_m_per_n;
-        let xs = self.node_positions_m.iter().map(|p| p[0]);
-        let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
-            (lo.min(x), hi.max(x))
-        });
-        self.hull_length_m = if hi > lo { hi - lo } else { 1.0 };
-        let drawn = self.nodes > 0 && self.node_positions_m.len() == self.nodes;
-        for channel in &plan.channels {
+        let drawn = self.nodes > 0 && run.node_positions_m.len() == self.nodes;
+        let mut stations_x_m = Vec::new();
+        let tolerance = run
+            .metadata
+            .get("resolved_config")
+            .and_then(|c| residual_tolerance(c));
+        for (index, channel) in plan.channels.iter().enumerate() {
             let per_iteration = channel.rate == Rate::Iteration;
+            if channel.key == ChannelKey::NewtonIteration {
+                self.newton_channel = Some(index);
+                let mut derived: Vec<(String, String, usize)> = log10_offsets()
+                    .into_iter()
+                    .filter_map(|(offset, field, path)| {
+                        offset.map(|o| (path.to_string(), format!("log10 {field}"), o))
+                    })
+                    .collect();
+                if let Some(t) = tolerance {
+                    derived.push((
+                        TOLERANCE_PATH.to_string(),
+                        format!("log10 residual_tolerance = {:.2}", t.log10()),
+                        usize::MAX,
+                    ));
+                }
+                for (path, label, offset) in derived {
+                    self.entities.push(EntityColumn {
+                        path: self.path(&path),
+                        labels: vec![label],
+                        labels_logged: false,
+                        per_iteration: true,
+                        steps: Vec::new(),
+                        times: Vec::new(),
+                        iterations: Vec::new(),
+                        values: Vec::new(),
+                    });
+                    let entity = self.entities.len() - 1;
+                    match tolerance.filter(|_| offset == usize::MAX) {
+                        Some(t) => self.tolerance_line = Some((entity, t.log10())),
+                        None => self.log10_targets.push((entity, offset)),
+                    }
+                }
+            }
             let mut targets = Vec::new();
             for g in &channel.groups {
                 self.entities.push(EntityColumn {
@@ -381,6 +277,21 @@ impl Sink for RerunSink {
                     (Drawing::Loads, load_parts.clone())
                 }
                 ChannelKey::Bubble => (Drawing::Bubble, Vec::new()),
+                ChannelKey::SectionLoads if drawn => {
+                    stations_x_m = section_stations_m(channel);
+                    self.stations = stations_x_m.len();
+                    self.sections = Some(SectionBars::new(
+                        &self.prefix,
+                        channel,
+                        stations_x_m.clone(),
+                    ));
+                    self.moment_offset = channel
+                        .groups
+                        .iter()
+                        .find(|g| g.path.ends_with("vertical_moment_nm"))
+                        .map_or(usize::MAX, |g| g.start);
+                    (Drawing::Sections, Vec::new())
+                }
                 _ => (Drawing::None, Vec::new()),
             };
             self.drawing.push(drawing);
@@ -388,17 +299,32 @@ impl Sink for RerunSink {
         }
         self.text("info", &run.info_markdown)?;
         self.text("config", &run.config_markdown)?;
-        self.log_geometry()?;
+        self.text("newton", &norms_markdown(tolerance))?;
+        if let Some(bars) = &self.sections {
+            bars.log_static(&self.rec)?;
+        }
+        let scene = SceneDrawer::new(&self.prefix, run, stations_x_m);
+        scene.log_static(&self.rec)?;
+        let camera = scene.camera();
+        self.scene = Some(scene);
         if self.send_blueprint {
             let content = LayoutContent {
                 with_3d: drawn || plan.find(|k| *k == ChannelKey::Bubble).is_some(),
                 modes: Some(run.modes.clone()),
                 with_bubble: plan.find(|k| *k == ChannelKey::Bubble).is_some(),
                 with_sections: plan.find(|k| *k == ChannelKey::SectionLoads).is_some(),
+                camera: Some(camera),
+                devices: device_groups(plan),
+                diagnostics: plan
+                    .channels
+                    .iter()
+                    .filter_map(|c| match &c.key {
+                        ChannelKey::Diagnostics { name, .. } => Some(identifier(name)),
+                        _ => None,
+                    })
+                    .collect(),
             };
-            default_blueprint(&self.prefix, &content)
-                .send(&self.rec, rerun::blueprint::BlueprintActivation::default())
-                .map_err(|e| rerun_error("blueprint", e))?;
+            send_default_layout(&self.rec, &self.prefix, &content)?;
         }
         Ok(())
     }
@@ -421,17 +347,31 @@ impl Sink for RerunSink {
                 e.iterations.push(index.iteration.unwrap_or(0));
             }
         }
+        if Some(channel) == self.newton_channel {
+            let iteration = index.iteration.unwrap_or(0);
+            let lines = self
+                .log10_targets
+                .iter()
+                .map(|&(e, o)| (e, log10_of(values.get(o).copied().unwrap_or(f64::NAN))))
+                .chain(self.tolerance_line);
+            for (entity, value) in lines {
+                let e = &mut self.entities[entity];
+                e.values.push(value);
+                e.steps.push(index.step);
+                e.times.push(index.time_s);
+                e.iterations.push(iteration);
+            }
+        }
+        let Some(scene) = &mut self.scene else {
+            return Ok(());
+        };
         match self.drawing[channel] {
             Drawing::None => {}
-            Drawing::Displacement => self.frame.displacement = Some(self.triples(values, 0)),
+            Drawing::Displacement => scene.set_displacement(triples(self.nodes, values, 0)),
             Drawing::Loads => {
-                let mut loads = self
-                    .frame
-                    .loads
-                    .take()
-                    .unwrap_or_else(|| vec![[0.0; 3]; self.nodes]);
+                let mut loads = vec![[0.0; 3]; self.nodes];
                 for &part in &self.load_parts[channel] {
-                    let force = self.triples(values, part * self.part_stride);
+                    let force = triples(self.nodes, values, part * self.part_stride);
                     for (l, f) in loads.iter_mut().zip(force) {
                         // the applied load is minus the resisting force
                         for k in 0..3 {
@@ -439,25 +379,38 @@ impl Sink for RerunSink {
                         }
                     }
                 }
-                self.frame.loads = Some(loads);
+                scene.add_loads(loads);
+            }
+            Drawing::Sections => {
+                if let Some(m) = values.get(self.moment_offset..self.moment_offset + self.stations)
+                {
+                    scene.set_moment(m.to_vec());
+                }
+                if let Some(bars) = &mut self.sections {
+                    bars.write(index, values);
+                }
             }
             Drawing::Bubble => {
                 let at = |k: usize| values.get(k).copied().unwrap_or(f64::NAN);
-                self.shapes.sphere_centres.push(to_f32(&[
+                let centre = [
                     at(BUBBLE_CENTRE),
                     at(BUBBLE_CENTRE + 1),
                     at(BUBBLE_CENTRE + 2),
-                ]));
-                self.shapes.sphere_radii.push(at(BUBBLE_RADIUS) as f32);
-                self.shapes.sphere_steps.push(index.step);
-                self.shapes.sphere_times.push(index.time_s);
+                ];
+                let active = values
+                    .get(BUBBLE_FIELDS.len() + 1)
+                    .is_none_or(|a| *a != 0.0);
+                scene.set_bubble(centre, at(BUBBLE_RADIUS), active);
             }
         }
         Ok(())
     }
 
     fn end_step(&mut self, index: &TimeIndex) -> Result<(), RecordingError> {
-        self.push_frame(index);
+        if let Some(scene) = &mut self.scene {
+            scene.end_step(index);
+        }
+        self.last_index = Some(*index);
         self.rows_in_block += 1;
         if self.rows_in_block >= self.block_steps {
             self.flush()?;
@@ -478,7 +431,13 @@ impl Sink for RerunSink {
             return Ok(());
         }
         self.finished = true;
+        if let (Some(bars), Some(index)) = (&mut self.sections, &self.last_index) {
+            bars.last_step(index);
+        }
         self.flush()?;
+        if let Some(scene) = &mut self.scene {
+            scene.finish(&self.rec)?;
+        }
         if self.live {
             // the file sink flushes at once; a viewer that does not answer is given up on
             if let Err(e) = self
@@ -502,13 +461,48 @@ fn renew<T>(v: &mut Vec<T>) -> Vec<T> {
     std::mem::replace(v, Vec::with_capacity(capacity))
 }
 
-fn to_f32(p: &[f64; 3]) -> [f32; 3] {
-    [p[0] as f32, p[1] as f32, p[2] as f32]
+/// The (u, v, w) of each of `nodes` hull nodes from a nodal message at `offset`.
+fn triples(nodes: usize, values: &[f64], offset: usize) -> Vec<[f64; 3]> {
+    (0..nodes)
+        .map(|node| {
+            [0, 1, 2].map(|k| {
+                values
+                    .get(offset + k * nodes + node)
+                    .copied()
+                    .unwrap_or(0.0)
+            })
+        })
+        .collect()
 }
 
-fn step_time_columns(steps: Vec<i64>, times: Vec<f64>) -> Vec<TimeColumn> {
-    vec![
-        TimeColumn::new_sequence(STEP_TIMELINE, steps),
-        TimeColumn::new_duration_secs(TIME_TIMELINE, times),
-    ]
+/// The devices with own DOF: the displacement groups that are not a hull DOF kind.
+fn device_groups(plan: &ChannelPlan) -> Vec<String> {
+    let root = "state/displacement/";
+    plan.channels
+        .iter()
+        .filter(|c| {
+            c.key
+                == ChannelKey::State {
+                    quantity: StateQuantity::Displacement,
+                }
+        })
+        .flat_map(|c| &c.groups)
+        .filter_map(|g| g.path.strip_prefix(root))
+        .filter(|d| !super::plan::NODE_DOF_KINDS.iter().any(|(k, _)| k == d))
+        .map(str::to_string)
+        .collect()
+}
+
+/// Station positions of a section-loads channel, m, from its labels (`s03@x=11.05m`).
+fn section_stations_m(channel: &super::plan::Channel) -> Vec<f64> {
+    channel.groups.first().map_or(Vec::new(), |g| {
+        g.labels
+            .iter()
+            .filter_map(|l| {
+                l.split_once("@x=")
+                    .and_then(|(_, x)| x.strip_suffix('m'))
+                    .and_then(|x| x.parse().ok())
+            })
+            .collect()
+    })
 }

@@ -24,7 +24,7 @@ pub(crate) fn rerun_error(context: &str, e: impl std::fmt::Display) -> Recording
 }
 
 /// Opens a `.rrd` file stream with a deterministic recording id and wall-clock time off (the
-/// layout is sent once the content is known, see [`default_blueprint`]).
+/// layout is sent once the content is known, see [`super::send_default_layout`]).
 pub fn open_rrd(
     path: &Path,
     recording_id: &str,

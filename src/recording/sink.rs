@@ -51,6 +51,8 @@ pub struct RunDescription {
     pub force_arrow_scale_m_per_n: Option<f64>,
     /// Names of the recorded modes.
     pub modes: Vec<String>,
+    /// Free surface, sea bed, charge, hull radii and devices for the 3-D view.
+    pub scene: super::scene::Scene,
 }
 
 /// Why a step is offered to the sinks.

@@ -181,11 +181,20 @@ pub fn run_case(
     stop: Arc<AtomicBool>,
 ) -> Result<CaseOutcome, anyhow::Error> {
     let config = case.config.clone();
+    // the hull axis sits at its depth in the world frame of the bubble (z = 0 at the surface)
+    let axis_depth_m = config
+        .environment
+        .as_ref()
+        .map_or(0.0, |e| e.hull_axis_depth_m);
     let resolved = config.to_toml();
     let steps = config.solver.steps();
     let scenario = Scenario::build(config)
         .map_err(|e: SetupError| anyhow::anyhow!("case `{}`: {e}", case.name))?;
     let hull = scenario.hull.clone();
+    let scene = crate::recording::Scene::of_config(
+        &scenario.config,
+        hull.node_diameters().iter().map(|d| 0.5 * d).collect(),
+    );
     let total = scenario.system.dimension();
     let (modes, mass) = match (&scenario.wet_modes, &scenario.wet_mass) {
         (Some(m), Some(w)) => (m.clone(), w.clone()),
@@ -223,7 +232,13 @@ pub fn run_case(
     let section_hull = hull.clone();
     let context = RecordingContext::new(format!("{study}-{}", case.name), run_id.to_string())
         .with_config(resolved.clone())
-        .with_hull(hull.node_x().iter().map(|&x| [x, 0.0, 0.0]).collect())
+        .with_hull(
+            hull.node_x()
+                .iter()
+                .map(|&x| [x, 0.0, -axis_depth_m])
+                .collect(),
+        )
+        .with_scene(scene)
         .with_section_loads(Box::new(move |x: &[f64]| section_hull.section_loads(x)));
     let context = projections
         .iter()

@@ -1,0 +1,681 @@
+//! The 3-D scene of a Rerun recording: the hull as a tube at its real depth, coloured by the
+//! vertical bending moment, its elastic deformation magnified (rigid-body motion removed) and
+//! its total position (rigid-body motion at true scale plus the magnified elastic part), the
+//! load arrows, the free surface, the sea bed, the charge, the bubble sphere with its real
+//! radius and its path, and the internal devices at their attachment points.
+//!
+//! Entities (under the recording's prefix):
+//! - `scene/hull/undeformed` (static), `scene/hull/elastic`, `scene/hull/total`,
+//!   `scene/hull/loads`, `scene/devices` (static);
+//! - `scene/free_surface`, `scene/sea_bed`, `scene/charge` (static);
+//! - `scene/bubble/sphere` (per step), `scene/bubble/path` (static, written at the end).
+//!
+//! The rigid-body part of the hull displacement is the least-squares straight line through the
+//! nodal displacements in each plane (heave + pitch in x–z, sway + yaw in x–y) and the mean
+//! axial displacement; the elastic part is the rest.
+
+use super::rerun_stream::{rerun_error, STEP_TIMELINE, TIME_TIMELINE};
+use super::sink::{RunDescription, TimeIndex};
+use super::RecordingError;
+use rerun::archetypes::{
+    Arrows3D, Boxes3D, Ellipsoids3D, LineStrips3D, Points3D, TextDocument, ViewCoordinates,
+};
+use rerun::components::{FillMode, Radius};
+use rerun::{RecordingStream, TimeColumn};
+
+/// Largest number of points kept for the bubble path (halved by decimation when full).
+const PATH_POINTS: usize = 4096;
+
+/// Simulated time between two drawn frames of the hull and the bubble, s (the last step is
+/// always drawn): 500 frames per simulated second, smooth for whipping at a few hertz, and a
+/// small part of the recording beside the per-step channels.
+pub const FRAME_INTERVAL_S: f64 = 2e-3;
+
+/// The scene's extent, for the camera and the planes: (min, max) corners, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds {
+    /// Lower corner, m.
+    pub min: [f64; 3],
+    /// Upper corner, m.
+    pub max: [f64; 3],
+}
+
+impl Bounds {
+    fn grow(&mut self, p: [f64; 3], margin: f64) {
+        for (k, c) in p.iter().enumerate() {
+            self.min[k] = self.min[k].min(c - margin);
+            self.max[k] = self.max[k].max(c + margin);
+        }
+    }
+
+    /// The centre, m.
+    pub fn centre(&self) -> [f64; 3] {
+        [0, 1, 2].map(|k| 0.5 * (self.min[k] + self.max[k]))
+    }
+
+    /// The largest edge, m.
+    pub fn span(&self) -> f64 {
+        (0..3)
+            .map(|k| self.max[k] - self.min[k])
+            .fold(0.0, f64::max)
+    }
+}
+
+#[derive(Debug, Default)]
+struct Columns {
+    steps: Vec<i64>,
+    times: Vec<f64>,
+    elastic: Vec<Vec<[f32; 3]>>,
+    colours: Vec<u32>,
+    total: Vec<Vec<[f32; 3]>>,
+    arrow_steps: Vec<i64>,
+    arrow_times: Vec<f64>,
+    arrow_origins: Vec<[f32; 3]>,
+    arrow_vectors: Vec<[f32; 3]>,
+    arrow_lengths: Vec<usize>,
+    sphere_steps: Vec<i64>,
+    sphere_times: Vec<f64>,
+    sphere_centres: Vec<[f32; 3]>,
+    sphere_radii: Vec<f32>,
+}
+
+/// Draws the 3-D scene from the per-step values the Rerun sink hands it.
+#[derive(Debug)]
+pub struct SceneDrawer {
+    prefix: String,
+    run: RunDescription,
+    hull_length_m: f64,
+    /// Station x of the section loads, m.
+    stations_x_m: Vec<f64>,
+    displacement: Option<Vec<[f64; 3]>>,
+    loads: Option<Vec<[f64; 3]>>,
+    moment_nm: Option<Vec<f64>>,
+    bubble: Option<([f64; 3], f64)>,
+    /// Largest |M| seen so far, N·m (the colour scale).
+    moment_scale_nm: f64,
+    columns: Columns,
+    path: Vec<[f32; 3]>,
+    path_stride: usize,
+    path_seen: usize,
+    last_frame_s: f64,
+    held: Option<HeldFrame>,
+}
+
+/// A step's values that the frame interval skipped.
+#[derive(Debug)]
+struct HeldFrame {
+    index: TimeIndex,
+    displacement: Option<Vec<[f64; 3]>>,
+    loads: Option<Vec<[f64; 3]>>,
+    moment_nm: Option<Vec<f64>>,
+    bubble: Option<([f64; 3], f64)>,
+}
+
+impl SceneDrawer {
+    /// A drawer for `run` under `prefix`; `stations_x_m`: where the recorded section loads are.
+    pub fn new(prefix: &str, run: &RunDescription, stations_x_m: Vec<f64>) -> Self {
+        let xs = run.node_positions_m.iter().map(|p| p[0]);
+        let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        });
+        Self {
+            prefix: prefix.to_string(),
+            run: run.clone(),
+            hull_length_m: if hi > lo { hi - lo } else { 1.0 },
+            stations_x_m,
+            displacement: None,
+            loads: None,
+            moment_nm: None,
+            bubble: None,
+            moment_scale_nm: 0.0,
+            columns: Columns::default(),
+            path: Vec::new(),
+            path_stride: 1,
+            path_seen: 0,
+            last_frame_s: f64::NEG_INFINITY,
+            held: None,
+        }
+    }
+
+    fn path(&self, p: &str) -> String {
+        format!("{}scene/{p}", self.prefix)
+    }
+
+    /// Extent of the hull, the charge and the sea bed (when within reach), m.
+    pub fn bounds(&self) -> Bounds {
+        let mut b = Bounds {
+            min: [f64::INFINITY; 3],
+            max: [f64::NEG_INFINITY; 3],
+        };
+        let radius = self
+            .run
+            .scene
+            .hull_radius_m
+            .iter()
+            .fold(0.0, |m, r| r.max(m));
+        for p in &self.run.node_positions_m {
+            b.grow(*p, radius);
+        }
+        if let Some(c) = &self.run.scene.charge {
+            b.grow(c.position_m, 0.05 * self.hull_length_m);
+        }
+        if !b.min[0].is_finite() {
+            b = Bounds {
+                min: [-1.0; 3],
+                max: [1.0; 3],
+            };
+        }
+        b
+    }
+
+    /// The default camera: (eye position, look target), m, from above and to port of the
+    /// hull's aft quarter, framing hull and charge.
+    pub fn camera(&self) -> ([f64; 3], [f64; 3]) {
+        let b = self.bounds();
+        let target = b.centre();
+        let d = b.span().max(1.0);
+        (
+            [
+                target[0] - 0.45 * d,
+                target[1] + 0.95 * d,
+                target[2] + 0.35 * d,
+            ],
+            target,
+        )
+    }
+
+    /// Plane extent around the scene: (centre x, half x, half y), m.
+    fn plane(&self) -> (f64, f64, f64) {
+        let b = self.bounds();
+        let half = 0.5 * (b.max[0] - b.min[0]) + 0.25 * self.hull_length_m;
+        (0.5 * (b.min[0] + b.max[0]), half, 0.6 * half)
+    }
+
+    /// Logs everything that does not change.
+    pub fn log_static(&self, rec: &RecordingStream) -> Result<(), RecordingError> {
+        fn err(e: impl std::fmt::Display) -> RecordingError {
+            rerun_error("scene", e)
+        }
+        let scale = self.run.deformation_scale;
+        rec.log_static(
+            format!("{}scene", self.prefix),
+            &ViewCoordinates::RIGHT_HAND_Z_UP(),
+        )
+        .map_err(err)?;
+        let (cx, hx, hy) = self.plane();
+        if self.run.scene.hull_axis_depth_m.is_some() || self.run.scene.charge.is_some() {
+            rec.log_static(
+                self.path("free_surface"),
+                &Boxes3D::from_centers_and_half_sizes(
+                    [(cx as f32, 0.0, 0.0)],
+                    [(hx as f32, hy as f32, 0.0)],
+                )
+                .with_colors([0x4C9B_E840u32])
+                .with_fill_mode(FillMode::Solid)
+                .with_labels(["free surface (z = 0)"]),
+            )
+            .map_err(err)?;
+        }
+        if let Some(h) = self.run.scene.water_depth_m {
+            rec.log_static(
+                self.path("sea_bed"),
+                &Boxes3D::from_centers_and_half_sizes(
+                    [(cx as f32, 0.0, -h as f32)],
+                    [(hx as f32, hy as f32, 0.0)],
+                )
+                .with_colors([0x9C7A_4C80u32])
+                .with_fill_mode(FillMode::Solid)
+                .with_labels([format!("sea bed (z = −{h} m)")]),
+            )
+            .map_err(err)?;
+        }
+        if let Some(c) = &self.run.scene.charge {
+            rec.log_static(
+                self.path("charge"),
+                &Points3D::new([to_f32(&c.position_m)])
+                    .with_radii([Radius::new_ui_points(6.0)])
+                    .with_colors([0xF080_10FFu32])
+                    .with_labels([c.label.clone()]),
+            )
+            .map_err(err)?;
+        }
+        if self.run.node_positions_m.is_empty() {
+            return Ok(());
+        }
+        let strip: Vec<[f32; 3]> = self.run.node_positions_m.iter().map(to_f32).collect();
+        rec.log_static(
+            self.path("hull/undeformed"),
+            &LineStrips3D::new([strip])
+                .with_colors([0x8080_80FFu32])
+                .with_radii([Radius::new_ui_points(1.0)]),
+        )
+        .map_err(err)?;
+        let radii: Vec<Radius> = self
+            .element_radii()
+            .into_iter()
+            .map(|r| match r {
+                Some(r) => Radius::new_scene_units(r as f32),
+                None => Radius::new_ui_points(4.0),
+            })
+            .collect();
+        let elements = radii.len();
+        rec.log_static(
+            self.path("hull/elastic"),
+            &LineStrips3D::update_fields()
+                .with_radii(radii)
+                .with_labels(
+                    std::iter::once(format!(
+                        "elastic ×{scale} (rigid-body motion removed); colour = vertical bending moment"
+                    ))
+                    .chain(std::iter::repeat_n(String::new(), elements.saturating_sub(1))),
+                )
+                .with_show_labels(true),
+        )
+        .map_err(err)?;
+        rec.log_static(
+            self.path("hull/total"),
+            &LineStrips3D::update_fields()
+                .with_colors([0x2030_60FFu32])
+                .with_radii([Radius::new_ui_points(2.0)])
+                .with_labels([format!("total: rigid-body ×1 + elastic ×{scale}")])
+                .with_show_labels(true),
+        )
+        .map_err(err)?;
+        rec.log_static(
+            self.path("hull/loads"),
+            &Arrows3D::update_fields()
+                .with_colors([0xE040_20FFu32])
+                .with_radii([Radius::new_ui_points(1.5)]),
+        )
+        .map_err(err)?;
+        rec.log_static(
+            self.path("bubble/sphere"),
+            &Ellipsoids3D::update_fields()
+                .with_colors([0x40A0_FF60u32])
+                .with_fill_mode(FillMode::Solid),
+        )
+        .map_err(err)?;
+        if !self.run.scene.devices.is_empty() {
+            let points: Vec<[f32; 3]> = self
+                .run
+                .scene
+                .devices
+                .iter()
+                .map(|d| {
+                    let p = self
+                        .run
+                        .node_positions_m
+                        .get(d.node)
+                        .copied()
+                        .unwrap_or([0.0; 3]);
+                    to_f32(&[p[0] + d.arm_m[0], p[1] + d.arm_m[1], p[2] + d.arm_m[2]])
+                })
+                .collect();
+            rec.log_static(
+                self.path("devices"),
+                &Points3D::new(points)
+                    .with_radii([Radius::new_ui_points(5.0)])
+                    .with_colors([0x30B0_50FFu32])
+                    .with_labels(
+                        self.run
+                            .scene
+                            .devices
+                            .iter()
+                            .map(|d| format!("{} ({}, node {})", d.name, d.kind, d.node)),
+                    ),
+            )
+            .map_err(err)?;
+        }
+        let md = format!(
+            "# 3-D scene\n\n- World frame: x forward, y to port, z up, z = 0 at the free surface.\n\
+             - `scene/hull/elastic`: the elastic deformation ×{scale}, drawn about the undeformed axis \
+             (rigid-body motion removed: least-squares line per plane, mean axial displacement); \
+             tube radius = hull radius; colour = vertical bending moment M (red positive, blue \
+             negative, full colour at the largest |M| so far).\n\
+             - `scene/hull/total`: rigid-body motion at true scale plus the elastic part ×{scale}.\n\
+             - `scene/bubble/sphere`: the bubble at its real radius and centre; `scene/bubble/path`: \
+             its centre over the run.\n"
+        );
+        rec.log_static(
+            format!("{}run/scene", self.prefix),
+            &TextDocument::from_markdown(md),
+        )
+        .map_err(err)?;
+        Ok(())
+    }
+
+    /// Radius of each element's tube, m (`None`: no radii known).
+    fn element_radii(&self) -> Vec<Option<f64>> {
+        let r = &self.run.scene.hull_radius_m;
+        let n = self.run.node_positions_m.len();
+        (1..n)
+            .map(|e| match (r.get(e - 1), r.get(e)) {
+                (Some(a), Some(b)) => Some(0.5 * (a + b)),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// The hull's nodal (u, v, w) displacements of this step, m.
+    pub fn set_displacement(&mut self, d: Vec<[f64; 3]>) {
+        self.displacement = Some(d);
+    }
+
+    /// Adds one model's applied loads (u, v, w components) on each node this step, N.
+    pub fn add_loads(&mut self, loads: Vec<[f64; 3]>) {
+        match &mut self.loads {
+            Some(sum) => {
+                for (s, l) in sum.iter_mut().zip(&loads) {
+                    for k in 0..3 {
+                        s[k] += l[k];
+                    }
+                }
+            }
+            None => self.loads = Some(loads),
+        }
+    }
+
+    /// The vertical bending moment at each station this step, N·m.
+    pub fn set_moment(&mut self, moment_nm: Vec<f64>) {
+        self.moment_nm = Some(moment_nm);
+    }
+
+    /// The bubble this step: centre, m; radius, m; whether it exists (detonated, not vented).
+    pub fn set_bubble(&mut self, centre: [f64; 3], radius: f64, active: bool) {
+        self.bubble = Some((centre, if active { radius } else { 0.0 }));
+        if active && centre.iter().all(|v| v.is_finite()) {
+            if self.path_seen.is_multiple_of(self.path_stride) {
+                self.path.push(to_f32(&centre));
+                if self.path.len() >= PATH_POINTS {
+                    self.path = self.path.iter().step_by(2).copied().collect();
+                    self.path_stride *= 2;
+                }
+            }
+            self.path_seen += 1;
+        }
+    }
+
+    /// Element colours from the station moments: red positive, blue negative.
+    fn element_colours(&mut self, elements: usize) -> Vec<u32> {
+        let Some(m) = self.moment_nm.take() else {
+            return vec![0x2060_E0FFu32; elements];
+        };
+        let x = &self.run.node_positions_m;
+        (0..elements)
+            .map(|e| {
+                let mid = 0.5 * (x[e][0] + x[e + 1][0]);
+                let value = interpolate(&self.stations_x_m, &m, mid);
+                diverging(if self.moment_scale_nm > 0.0 {
+                    value / self.moment_scale_nm
+                } else {
+                    0.0
+                })
+            })
+            .collect()
+    }
+
+    /// The step's values are complete: draws its frame if [`FRAME_INTERVAL_S`] has passed
+    /// since the last one, or if `last` (the run's last step).
+    pub fn end_step(&mut self, index: &TimeIndex) {
+        if let Some(m) = &self.moment_nm {
+            self.moment_scale_nm = m.iter().fold(self.moment_scale_nm, |s, v| s.max(v.abs()));
+        }
+        if index.time_s - self.last_frame_s < FRAME_INTERVAL_S * (1.0 - 1e-9) {
+            // kept in case this is the run's last step (drawn by `finish`)
+            self.held = Some(HeldFrame {
+                index: *index,
+                displacement: self.displacement.take(),
+                loads: self.loads.take(),
+                moment_nm: self.moment_nm.take(),
+                bubble: self.bubble.take(),
+            });
+            return;
+        }
+        self.held = None;
+        self.draw(index);
+    }
+
+    fn draw(&mut self, index: &TimeIndex) {
+        self.last_frame_s = index.time_s;
+        if let Some((centre, radius)) = self.bubble.take() {
+            let c = &mut self.columns;
+            c.sphere_centres.push(to_f32(&centre));
+            c.sphere_radii.push(radius as f32);
+            c.sphere_steps.push(index.step);
+            c.sphere_times.push(index.time_s);
+        }
+        let Some(d) = self.displacement.take() else {
+            self.loads = None;
+            self.moment_nm = None;
+            return;
+        };
+        let s = self.run.deformation_scale;
+        let x0 = &self.run.node_positions_m;
+        let rigid = rigid_fit(x0, &d);
+        let mut elastic = Vec::with_capacity(d.len());
+        let mut total = Vec::with_capacity(d.len());
+        for ((p, d), r) in x0.iter().zip(&d).zip(&rigid) {
+            let e = [0, 1, 2].map(|k| d[k] - r[k]);
+            elastic.push(to_f32(&[0, 1, 2].map(|k| p[k] + s * e[k])));
+            total.push(to_f32(&[0, 1, 2].map(|k| p[k] + r[k] + s * e[k])));
+        }
+        let elements = elastic.len().saturating_sub(1);
+        let colours = self.element_colours(elements);
+        let c = &mut self.columns;
+        for e in 0..elements {
+            c.elastic.push(vec![elastic[e], elastic[e + 1]]);
+        }
+        c.colours.extend(colours);
+        if let Some(forces) = self.loads.take() {
+            let largest = forces
+                .iter()
+                .map(|f| (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt())
+                .fold(0.0f64, f64::max);
+            let k = match self.run.force_arrow_scale_m_per_n {
+                Some(k) => k,
+                None if largest > 0.0 => 0.1 * self.hull_length_m / largest,
+                None => 0.0,
+            };
+            for (p, f) in total.iter().zip(&forces) {
+                c.arrow_origins.push(*p);
+                c.arrow_vectors.push(to_f32(&f.map(|v| k * v)));
+            }
+            c.arrow_lengths.push(total.len());
+            c.arrow_steps.push(index.step);
+            c.arrow_times.push(index.time_s);
+        }
+        c.total.push(total);
+        c.steps.push(index.step);
+        c.times.push(index.time_s);
+    }
+
+    /// Sends the buffered frames as columns.
+    pub fn flush(&mut self, rec: &RecordingStream) -> Result<(), RecordingError> {
+        let c = std::mem::take(&mut self.columns);
+        fn err(e: impl std::fmt::Display) -> RecordingError {
+            rerun_error("scene", e)
+        }
+        if !c.steps.is_empty() {
+            let per_step = c.elastic.len() / c.steps.len();
+            let columns = LineStrips3D::update_fields()
+                .with_strips(c.elastic)
+                .with_colors(c.colours)
+                .columns(vec![per_step; c.steps.len()])
+                .map_err(err)?;
+            rec.send_columns(
+                self.path("hull/elastic"),
+                step_time_columns(c.steps.clone(), c.times.clone()),
+                columns,
+            )
+            .map_err(err)?;
+            let columns = LineStrips3D::new(c.total)
+                .columns_of_unit_batches()
+                .map_err(err)?;
+            rec.send_columns(
+                self.path("hull/total"),
+                step_time_columns(c.steps, c.times),
+                columns,
+            )
+            .map_err(err)?;
+        }
+        if !c.arrow_lengths.is_empty() {
+            let columns = Arrows3D::from_vectors(c.arrow_vectors)
+                .with_origins(c.arrow_origins)
+                .columns(c.arrow_lengths)
+                .map_err(err)?;
+            rec.send_columns(
+                self.path("hull/loads"),
+                step_time_columns(c.arrow_steps, c.arrow_times),
+                columns,
+            )
+            .map_err(err)?;
+        }
+        if !c.sphere_radii.is_empty() {
+            let columns = Ellipsoids3D::from_centers_and_radii(c.sphere_centres, c.sphere_radii)
+                .columns_of_unit_batches()
+                .map_err(err)?;
+            rec.send_columns(
+                self.path("bubble/sphere"),
+                step_time_columns(c.sphere_steps, c.sphere_times),
+                columns,
+            )
+            .map_err(err)?;
+        }
+        Ok(())
+    }
+
+    /// Draws the last step if the frame interval skipped it, sends the rest and the bubble's
+    /// path.
+    pub fn finish(&mut self, rec: &RecordingStream) -> Result<(), RecordingError> {
+        if let Some(h) = self.held.take() {
+            self.displacement = h.displacement;
+            self.loads = h.loads;
+            self.moment_nm = h.moment_nm;
+            self.bubble = h.bubble;
+            self.draw(&h.index);
+        }
+        self.flush(rec)?;
+        if self.path.len() >= 2 {
+            rec.log_static(
+                self.path("bubble/path"),
+                &LineStrips3D::new([self.path.clone()])
+                    .with_colors([0x1060_C0FFu32])
+                    .with_radii([Radius::new_ui_points(1.5)])
+                    .with_labels(["bubble centre path"]),
+            )
+            .map_err(|e| rerun_error("bubble path", e))?;
+        }
+        Ok(())
+    }
+}
+
+/// The rigid-body part of the nodal displacements `d` at undeformed positions `x0`: the
+/// least-squares line in x of v and of w, the mean of u, m.
+pub fn rigid_fit(x0: &[[f64; 3]], d: &[[f64; 3]]) -> Vec<[f64; 3]> {
+    let n = d.len().min(x0.len());
+    if n == 0 {
+        return Vec::new();
+    }
+    let nf = n as f64;
+    let x_mean = x0[..n].iter().map(|p| p[0]).sum::<f64>() / nf;
+    let sxx: f64 = x0[..n].iter().map(|p| (p[0] - x_mean).powi(2)).sum();
+    let mut line = [(0.0, 0.0); 3];
+    for (k, l) in line.iter_mut().enumerate() {
+        let mean = d[..n].iter().map(|v| v[k]).sum::<f64>() / nf;
+        let slope = if k == 0 || sxx <= 0.0 {
+            0.0
+        } else {
+            x0[..n]
+                .iter()
+                .zip(&d[..n])
+                .map(|(p, v)| (p[0] - x_mean) * (v[k] - mean))
+                .sum::<f64>()
+                / sxx
+        };
+        *l = (mean, slope);
+    }
+    x0[..n]
+        .iter()
+        .map(|p| line.map(|(a, b)| a + b * (p[0] - x_mean)))
+        .collect()
+}
+
+/// Linear interpolation of `values` at stations `x` to `at` (clamped at the ends).
+fn interpolate(x: &[f64], values: &[f64], at: f64) -> f64 {
+    let n = x.len().min(values.len());
+    if n == 0 {
+        return 0.0;
+    }
+    if at <= x[0] {
+        return values[0];
+    }
+    for i in 1..n {
+        if at <= x[i] {
+            let t = if x[i] > x[i - 1] {
+                (at - x[i - 1]) / (x[i] - x[i - 1])
+            } else {
+                1.0
+            };
+            return values[i - 1] + t * (values[i] - values[i - 1]);
+        }
+    }
+    values[n - 1]
+}
+
+/// Blue (−1) – light grey (0) – red (+1), opaque RGBA.
+fn diverging(t: f64) -> u32 {
+    let t = if t.is_finite() {
+        t.clamp(-1.0, 1.0)
+    } else {
+        0.0
+    };
+    let grey = [0.86, 0.86, 0.86];
+    let end = if t >= 0.0 {
+        [0.80, 0.10, 0.10]
+    } else {
+        [0.10, 0.25, 0.85]
+    };
+    let a = t.abs();
+    let c = [0, 1, 2].map(|k| ((grey[k] + a * (end[k] - grey[k])) * 255.0).round() as u32);
+    (c[0] << 24) | (c[1] << 16) | (c[2] << 8) | 0xFF
+}
+
+fn to_f32(p: &[f64; 3]) -> [f32; 3] {
+    [p[0] as f32, p[1] as f32, p[2] as f32]
+}
+
+fn step_time_columns(steps: Vec<i64>, times: Vec<f64>) -> Vec<TimeColumn> {
+    vec![
+        TimeColumn::new_sequence(STEP_TIMELINE, steps),
+        TimeColumn::new_duration_secs(TIME_TIMELINE, times),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rigid_fit_removes_a_line_and_keeps_bending() {
+        let x0: Vec<[f64; 3]> = (0..5).map(|i| [i as f64, 0.0, -20.0]).collect();
+        // heave 0.3 + pitch 0.01 rad + a symmetric bending shape with zero mean and slope
+        let bend = [1.0, -0.5, -1.0, -0.5, 1.0];
+        let d: Vec<[f64; 3]> = (0..5)
+            .map(|i| [0.02, 0.0, 0.3 + 0.01 * (i as f64 - 2.0) + 1e-3 * bend[i]])
+            .collect();
+        let rigid = rigid_fit(&x0, &d);
+        for (i, r) in rigid.iter().enumerate() {
+            assert!((r[0] - 0.02).abs() < 1e-15);
+            assert!((r[2] - (0.3 + 0.01 * (i as f64 - 2.0))).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn interpolation_and_colours() {
+        assert_eq!(interpolate(&[0.0, 2.0], &[0.0, 4.0], 0.5), 1.0);
+        assert_eq!(interpolate(&[0.0, 2.0], &[0.0, 4.0], 9.0), 4.0);
+        assert_eq!(diverging(1.0) >> 24, 204);
+        assert_eq!(diverging(-1.0) & 0xFF00, 0xD900);
+        assert_eq!(diverging(f64::NAN), diverging(0.0));
+    }
+}
