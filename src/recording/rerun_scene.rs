@@ -176,9 +176,9 @@ impl SceneDrawer {
         let d = b.span().max(1.0);
         (
             [
-                target[0] - 0.45 * d,
-                target[1] + 0.95 * d,
-                target[2] + 0.35 * d,
+                target[0] - 0.3 * d,
+                target[1] + 1.5 * d,
+                target[2] + 0.45 * d,
             ],
             target,
         )

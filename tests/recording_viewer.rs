@@ -1,0 +1,185 @@
+//! What a user sees in the Rerun viewer, read back from a real run's `.rrd` with the official
+//! Rerun reader (the Python `rerun-sdk` 0.36.3, through tests/viewer/check_rrd.py): the bubble
+//! sphere at the bubble channel's radius and centre, the hull at its depth drawn as coloured
+//! elements, log10 Newton channels on the `newton_iteration` timeline (equal to log10 of the
+//! linear channel) with the tolerance line, the section loads along the hull now (bars over the
+//! station positions, equal to the per-station channel) and their envelope, and named modal
+//! series.
+//!
+//! The reader is `WHIPSIM_PYTHON` or `python3` when it imports `rerun` 0.36.3; without one the
+//! test says so and checks only that the file was written.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+use whipsim::recording::{RecordingLevel, RecordingSettings};
+use whipsim::study::{run_case, RunOptions, StudyFile};
+
+/// Steps of the shortened main-job case: long enough for several 3-D frames (2 ms apart).
+const STEPS: usize = 120;
+
+fn record(root: &Path) -> (PathBuf, f64) {
+    let mut file =
+        StudyFile::from_toml(include_str!("../studies/bubble_pulse.toml"), "bubble_pulse")
+            .expect("the shipped study parses");
+    let solver = file
+        .base
+        .get_mut("solver")
+        .and_then(|s| s.as_table_mut())
+        .expect("[base.solver]");
+    let dt = solver["dt_s"].as_float().expect("dt_s");
+    solver.insert("duration_s".into(), toml::Value::Float(dt * STEPS as f64));
+    let depth = file.base["environment"]["hull_axis_depth_m"]
+        .as_float()
+        .expect("hull_axis_depth_m");
+    let case = file
+        .cases()
+        .expect("cases resolve")
+        .into_iter()
+        .find(|c| c.name == "all")
+        .expect("case all");
+    let options = RunOptions {
+        recording: Some(RecordingSettings::with_level(RecordingLevel::Steps)),
+        root: root.to_path_buf(),
+        jobs: 1,
+        progress: false,
+        plots: false,
+        only: Vec::new(),
+    };
+    let outcome = run_case(
+        "bubble_pulse",
+        "run-0001",
+        &file.study,
+        &case,
+        &options,
+        Arc::new(AtomicBool::new(false)),
+    )
+    .expect("the case runs");
+    assert_eq!(outcome.summary.status, "completed");
+    (
+        root.join("bubble_pulse")
+            .join("run-0001")
+            .join("all")
+            .join("run.rrd"),
+        depth,
+    )
+}
+
+fn python() -> Option<String> {
+    let candidate = std::env::var("WHIPSIM_PYTHON").unwrap_or_else(|_| "python3".into());
+    Command::new(&candidate)
+        .args(["-c", "import rerun; print(rerun.__version__)"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success() && String::from_utf8_lossy(&o.stdout).trim() == "0.36.3")
+        .map(|_| candidate)
+}
+
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(|x| x.as_f64().expect("a number"))
+        .collect()
+}
+
+#[test]
+fn the_viewer_recording_holds_the_promised_entities() {
+    let root = std::env::temp_dir().join(format!("whipsim-viewer-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let (rrd, depth) = record(&root);
+    assert!(rrd.metadata().expect("run.rrd written").len() > 0);
+    let Some(py) = python() else {
+        eprintln!(
+            "SKIPPED the .rrd read-back: no python with rerun-sdk==0.36.3 (set WHIPSIM_PYTHON)"
+        );
+        return;
+    };
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/viewer/check_rrd.py");
+    let out = Command::new(py)
+        .arg(&script)
+        .arg(&rrd)
+        .output()
+        .expect("the reader runs");
+    assert!(
+        out.status.success(),
+        "check_rrd.py failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let facts: Value = serde_json::from_slice(&out.stdout).expect("JSON facts");
+    let entities: Vec<&str> = facts["entities"]
+        .as_array()
+        .expect("entities")
+        .iter()
+        .filter_map(Value::as_str)
+        .collect();
+    for promised in [
+        "/scene/hull/elastic",
+        "/scene/hull/total",
+        "/scene/hull/undeformed",
+        "/scene/free_surface",
+        "/scene/charge",
+        "/scene/bubble/sphere",
+        "/newton/log10/residual_norm_inf",
+        "/newton/log10/relative_residual",
+        "/newton/log10/increment_norm_inf",
+        "/newton/log10/residual_tolerance",
+        "/hull/section_now/vertical_moment",
+        "/hull/section_now/vertical_shear",
+        "/hull/section_envelope/vertical_moment_max",
+        "/hull/section_envelope/vertical_moment_min",
+        "/run/newton",
+        "/run/scene",
+    ] {
+        assert!(
+            entities.contains(&promised),
+            "{promised} missing: {entities:?}"
+        );
+    }
+    // bubble geometry: the sphere is the bubble channel's radius and centre (f32 drawing)
+    assert!(facts["sphere_rows"].as_u64().expect("rows") >= 2);
+    assert!(facts["sphere_radius_rel_error"].as_f64().expect("error") < 1e-6);
+    assert!(facts["sphere_centre_error_m"].as_f64().expect("error") < 1e-4);
+    assert!(facts["sphere_drawn_rows"].as_u64().expect("rows") >= 2);
+    assert!(facts["sphere_centre_z_m"].as_f64().expect("z") < -1.0);
+    // the hull at its depth, one coloured element per pair of nodes
+    let z = floats(&facts["hull_z_m"]);
+    assert!(
+        z.len() >= 2 && z.iter().all(|&z| (z + depth).abs() < 1e-4),
+        "{z:?}"
+    );
+    assert_eq!(facts["elastic_strips_last"], (z.len() - 1) as u64);
+    assert_eq!(facts["elastic_colours_last"], (z.len() - 1) as u64);
+    // log10 channels on the iteration timeline: one per iteration, log10 of the linear channel
+    let rows = facts["log10_rows"].as_u64().expect("rows");
+    assert!(rows >= STEPS as u64, "{rows} iterations for {STEPS} steps");
+    assert_eq!(facts["log10_compared"], rows);
+    assert!(facts["log10_error"].as_f64().expect("error") < 1e-12);
+    assert_eq!(facts["log10_iterations_increasing"], true);
+    assert_eq!(floats(&facts["tolerance_values"]), vec![-9.0]);
+    // M(x) now: bars over the station positions equal to the per-station channel
+    let x = floats(&facts["moment_abscissa_m"]);
+    assert_eq!(x.len(), z.len());
+    assert!(x.windows(2).all(|w| w[1] > w[0]));
+    let bars = floats(&facts["moment_bars_last"]);
+    let stations = floats(&facts["moment_station_last"]);
+    assert_eq!(bars, stations);
+    assert!(
+        bars.iter().any(|m| m.abs() > 1.0),
+        "the hull bends: {bars:?}"
+    );
+    assert_eq!(facts["envelope_rows"], facts["moment_bars_rows"]);
+    // named modal series
+    let names = facts["modal_names"].as_object().expect("modal names");
+    assert!(names.len() >= 2);
+    for (entity, n) in names {
+        let mode = entity
+            .strip_prefix("/hull/modal/")
+            .and_then(|m| m.strip_suffix("/q"))
+            .expect("path");
+        assert_eq!(n[0], format!("{mode}.q"));
+    }
+    let _ = std::fs::remove_dir_all(&root);
+}
