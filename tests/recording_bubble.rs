@@ -82,12 +82,12 @@ const PROMISED: [&str; 14] = [
 
 /// The entities the `.rrd` must hold (3-D geometry and one of each plotted group).
 const ENTITIES: [&str; 14] = [
-    "/bubble/sphere",
+    "/scene/bubble/sphere",
     "/bubble/radius_m",
     "/bubble/centre",
-    "/hull/deformed",
-    "/hull/loads",
-    "/hull/undeformed",
+    "/scene/hull/elastic",
+    "/scene/hull/loads",
+    "/scene/hull/undeformed",
     "/state/displacement/w",
     "/forces/hydro/drag/w",
     "/energy/totals",
