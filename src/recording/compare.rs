@@ -243,65 +243,59 @@ pub fn compare(a: &Path, b: &Path, rrd: Option<&Path>) -> Result<Comparison, Rec
             &rerun::archetypes::TextDocument::from_markdown(comparison.table()),
         )
         .map_err(|e| RecordingError::Rerun(e.to_string()))?;
-        for (prefix, label, bytes) in [
-            ("compare/a/", "a ", &bytes_a),
-            ("compare/b/", "b ", &bytes_b),
+        for (prefix, label, bytes, palette) in [
+            ("compare/a/", "a ", &bytes_a, &RUN_A_COLOURS),
+            ("compare/b/", "b ", &bytes_b, &RUN_B_COLOURS),
         ] {
             let mut sink = RerunSink::new(rec.clone(), prefix, 1000, None)
                 .with_label_prefix(label)
+                .with_series_colours(palette)
                 .without_blueprint();
             replay::replay_into(bytes, &mut sink)?;
             sink.finish()?;
         }
-        compare_blueprint()
-            .send(&rec, rerun::blueprint::BlueprintActivation::default())
-            .map_err(|e| RecordingError::Rerun(format!("blueprint: {e}")))?;
+        super::blueprint_builder::send_layout(&rec, &compare_layout(), TIME_TIMELINE)?;
         rec.flush_blocking()
             .map_err(|e| RecordingError::Rerun(e.to_string()))?;
     }
     Ok(comparison)
 }
 
-/// A layout for comparisons: both hulls in 3-D, and a and b overlaid in each plot.
-fn compare_blueprint() -> rerun::blueprint::Blueprint {
-    use rerun::blueprint::components::PanelState;
-    use rerun::blueprint::{
-        Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial3DView, Tabs,
-        TextDocumentView, TimePanel, TimeSeriesView, Vertical,
-    };
+/// Run a's series: blues (RGBA), in the order of a plot's series.
+pub const RUN_A_COLOURS: [u32; 4] = [0x1F77_B4FF, 0x0B3D_91FF, 0x6BAE_D6FF, 0x3182_BDFF];
+/// Run b's series: oranges and reds (RGBA).
+pub const RUN_B_COLOURS: [u32; 4] = [0xFF7F_0EFF, 0xD627_28FF, 0xFDAE_6BFF, 0xA636_03FF];
+
+/// A layout for comparisons: a and b overlaid in each plot (a in blues, b in oranges), both
+/// scenes in 3-D, the difference table.
+fn compare_layout() -> super::blueprint_builder::Node {
+    use super::blueprint_builder::{Node, ViewSpec};
     let both = |s: &str| [format!("+ /compare/a/{s}"), format!("+ /compare/b/{s}")];
-    let plots: Vec<ContainerLike> = vec![
-        TimeSeriesView::new("Modal coordinates, a and b")
-            .with_contents(both("hull/modal/**"))
-            .into(),
-        TimeSeriesView::new("Energy totals (J), a and b")
-            .with_contents(both("energy/totals"))
-            .into(),
-        TimeSeriesView::new("Dissipated by mechanism (J), a and b")
-            .with_contents(both("energy/dissipated"))
-            .into(),
-        TimeSeriesView::new("Newton residual norm (N), a and b")
-            .with_contents(both("newton/residual_norm"))
-            .into(),
+    let plot = |name: &str, s: &str| Node::View(ViewSpec::time_series(name).with_contents(both(s)));
+    let rising =
+        |name: &str, s: &str| Node::View(ViewSpec::rising_series(name).with_contents(both(s)));
+    let plots = vec![
+        plot(
+            "Modal coordinates q, a (blue) and b (orange)",
+            "hull/modal/*/q",
+        ),
+        rising("Energy totals (J), a and b", "energy/totals"),
+        rising("Dissipated by mechanism (J), a and b", "energy/dissipated"),
+        plot(
+            "log10 relative Newton residual, a and b",
+            "newton/log10/relative_residual",
+        ),
     ];
-    let left: Vec<ContainerLike> = vec![
-        TextDocumentView::new("Differences")
-            .with_origin("/compare/table")
-            .into(),
-        Spatial3DView::new("Hulls a and b")
-            .with_origin("/")
-            .with_contents(both("hull/**"))
-            .into(),
+    let left = vec![
+        Node::View(ViewSpec::text("Differences").with_origin("/compare/table")),
+        Node::View(
+            ViewSpec::spatial_3d("Scenes a and b")
+                .with_origin("/")
+                .with_contents(both("scene/**")),
+        ),
     ];
-    Blueprint::new(
-        Horizontal::new([Tabs::new(left).into(), Vertical::new(plots).into()])
-            .with_column_shares([0.5, 0.5]),
-    )
-    .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
-    .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
-    .with_time_panel(
-        TimePanel::new()
-            .with_timeline(TIME_TIMELINE)
-            .with_state(PanelState::Collapsed),
+    Node::horizontal(
+        vec![Node::tabs(left), Node::grid(plots, 1)],
+        vec![0.45, 0.55],
     )
 }

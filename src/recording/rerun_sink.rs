@@ -55,6 +55,8 @@ pub struct RerunSink {
     settings: Option<RecordingSettings>,
     prefix: String,
     label_prefix: String,
+    /// Series colours (RGBA), cycled over each entity's series; empty: the viewer's own.
+    series_colours: Vec<u32>,
     block_steps: usize,
     rows_in_block: usize,
     entities: Vec<EntityColumn>,
@@ -101,6 +103,7 @@ impl RerunSink {
             settings,
             prefix: prefix.to_string(),
             label_prefix: String::new(),
+            series_colours: Vec::new(),
             block_steps: block_steps.max(1),
             rows_in_block: 0,
             entities: Vec::new(),
@@ -126,6 +129,13 @@ impl RerunSink {
     /// Prefixes every series name (`"a "` and `"b "` when two runs share plots).
     pub fn with_label_prefix(mut self, label_prefix: &str) -> Self {
         self.label_prefix = label_prefix.to_string();
+        self
+    }
+
+    /// Colours the series of every plot from `palette` (RGBA, cycled), so that two runs
+    /// overlaid in one plot are told apart by colour family.
+    pub fn with_series_colours(mut self, palette: &[u32]) -> Self {
+        self.series_colours = palette.to_vec();
         self
     }
 
@@ -162,9 +172,21 @@ impl RerunSink {
                 self.rec
                     .log_static(
                         e.path.as_str(),
-                        &SeriesLines::new().with_names(
-                            e.labels.iter().map(|l| format!("{}{l}", self.label_prefix)),
-                        ),
+                        &SeriesLines::new()
+                            .with_names(
+                                e.labels.iter().map(|l| format!("{}{l}", self.label_prefix)),
+                            )
+                            .with_colors(
+                                self.series_colours
+                                    .iter()
+                                    .cycle()
+                                    .take(if self.series_colours.is_empty() {
+                                        0
+                                    } else {
+                                        e.labels.len()
+                                    })
+                                    .copied(),
+                            ),
                     )
                     .map_err(|err| rerun_error("series names", err))?;
                 e.labels_logged = true;
