@@ -45,4 +45,5 @@ pub mod recording;
 pub mod scenario;
 pub mod solver;
 pub mod study;
+pub mod sweep;
 pub mod system;

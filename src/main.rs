@@ -94,6 +94,9 @@ enum Command {
         #[arg(long, default_value = "compare.rrd")]
         rrd: PathBuf,
     },
+    /// Runs a parameter sweep: every point locally (all cores, resumable), one point or chunk
+    /// (what a Slurm array task runs), a Slurm job array (`--slurm`), or the table (`--collect`).
+    Sweep(whipsim::sweep::SweepArgs),
     /// Prints the resolved config (every default filled in) of a file or of the default job.
     Config {
         /// Run config (TOML).
@@ -305,6 +308,7 @@ fn main() -> Result<()> {
             println!("overlay: {}", rrd.display());
             Ok(())
         }
+        Some(Command::Sweep(args)) => whipsim::sweep::sweep_main(&args),
         Some(Command::Config { config }) => {
             let cfg = load(&config)?;
             print!("{}", cfg.to_toml());
