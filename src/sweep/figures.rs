@@ -238,10 +238,10 @@ pub fn heat_map(
             top + ch * (ys.len() - 1 - j) as f64 + ch / 2.0 + 4.0
         );
     }
-    let _ = write!(
+    let _ = writeln!(
         s,
         "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>\
-         <text transform=\"translate(16 {:.1}) rotate(-90)\" text-anchor=\"middle\">{}</text></svg>\n",
+         <text transform=\"translate(16 {:.1}) rotate(-90)\" text-anchor=\"middle\">{}</text></svg>",
         left + cw * xs.len() as f64 / 2.0,
         top + ch * ys.len() as f64 + 40.0,
         escape(x_name),

@@ -245,7 +245,7 @@ mod tests {
         )
         .unwrap();
         assert!(chunked.contains("--chunk \"$SLURM_ARRAY_TASK_ID\" --chunk-size 3"));
-        assert!(!chunked.contains('%'));
+        assert!(chunked.contains("#SBATCH --array=0-2,5\n"), "{chunked}");
         let bad = SlurmOptions {
             partition: Some("a b".into()),
             chunk_size: 1,

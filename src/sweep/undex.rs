@@ -13,7 +13,7 @@
 //!   explosions", Trans. SNAME 69; Reid 1996, DSTO-GD-0109 eq. 3],
 //! - keel shock factor `KSF = √W (1 + sin θ) / (2R)`, θ the angle of the line from the charge
 //!   to the hull axis below the horizontal (θ = 90° directly below) [Keil 1961; Reid 1996
-//!   eq. 2]; both in kg^½/m (multiply by 0.4526 for the imperial lb^½/ft values),
+//!   eq. 2]; both in kg^½/m (multiply by 0.45257 for the imperial lb^½/ft values),
 //! - the first bubble period `T₁ = K₅ W^(1/3)/(D + 10.06)^(5/6)` by similitude
 //!   ([`crate::bubble::similitude`]) and its ratio to the wet 2-node period,
 //!   `T₁ · f₂` (whipping is strongest near 1: Hicks 1986, "Explosion induced hull whipping",
@@ -27,7 +27,7 @@ pub const STANDOFF_BELOW_KEEL: &str = "undex.standoff_below_keel_m";
 /// Derived parameter: horizontal offset from the centre plane, m.
 pub const HORIZONTAL_OFFSET: &str = "undex.horizontal_offset_m";
 /// Shock-factor conversion from kg^½/m to lb^½/ft: √(1/0.45359237) · 0.3048.
-pub const SHOCK_FACTOR_SI_TO_IMPERIAL: f64 = 0.452_570_7;
+pub const SHOCK_FACTOR_SI_TO_IMPERIAL: f64 = 0.452_566_175_959_407_9;
 
 /// Is `path` a derived parameter?
 pub fn is_derived(path: &str) -> bool {
