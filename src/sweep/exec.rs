@@ -83,6 +83,8 @@ pub fn run_point(
         name: point.id.clone(),
         description: point.describe(&plan.parameters),
         config: point.config.clone(),
+        index: point.index,
+        set: None,
     };
     let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         run_case("points", &point.id, &plan.header, &case, &options, stop)

@@ -170,21 +170,12 @@ pub fn validate_config(config: &RunConfig) -> Result<(), String> {
             .map_err(|e| e.to_string())?;
     }
     if let Some(h) = &config.hydro {
-        h.validate().map_err(|e| {
-            format!(
-                "invalid config: `hydro.{}` = {}: {}",
-                e.field, e.value, e.reason
-            )
-        })?;
+        h.validate().map_err(|e| e.within("hydro").to_string())?;
     }
     if let Some(b) = &config.bubble {
         let envelope = undex::envelope_of(config)?;
-        b.validate(envelope.as_ref()).map_err(|e| {
-            format!(
-                "invalid config: `bubble.{}` = {}: {}",
-                e.field, e.value, e.reason
-            )
-        })?;
+        b.validate(envelope.as_ref())
+            .map_err(|e| e.within("bubble").to_string())?;
     }
     Ok(())
 }
