@@ -115,14 +115,19 @@ pub fn write_figures(plan: &SweepPlan, t: &Table, dir: &Path) -> Result<Vec<Path
                         .push((x, y, ys[row].map(|v| v * 1e-6)));
                 }
             }
-            for (i, (g, cells)) in groups.iter().enumerate() {
+            for (g, cells) in &groups {
                 let title = if g.is_empty() {
                     format!("{}: peak midship moment (MN·m)", plan.file.sweep.name)
                 } else {
                     format!("{}: peak midship moment (MN·m), {g}", plan.file.sweep.name)
                 };
                 let svg = heat_map(&title, a, b, cells);
-                let path = dir.join(format!("map_{}_{}_{i}.svg", file_stem(a), file_stem(b)));
+                let suffix = if g.is_empty() {
+                    String::new()
+                } else {
+                    format!("_{}", file_stem(&g.replace(" = ", "_")))
+                };
+                let path = dir.join(format!("map_{}_{}{suffix}.svg", file_stem(a), file_stem(b)));
                 std::fs::write(&path, svg)
                     .map_err(|e| PlotError::invalid("figures", path.display(), e.to_string()))?;
                 written.push(path);
@@ -176,13 +181,25 @@ pub fn heat_map(
     let values: Vec<f64> = cells.iter().filter_map(|c| c.2).collect();
     let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    // values spanning more than a decade are coloured on a log scale
+    let log = lo > 0.0 && hi / lo > 10.0;
+    let shade = |v: f64| {
+        if !(hi > lo) {
+            0.5
+        } else if log {
+            (v.ln() - lo.ln()) / (hi.ln() - lo.ln())
+        } else {
+            (v - lo) / (hi - lo)
+        }
+    };
     let (cw, ch) = (
         (560.0 / xs.len() as f64).clamp(40.0, 120.0),
         (360.0 / ys.len() as f64).clamp(28.0, 80.0),
     );
     let (left, top) = (90.0, 50.0);
-    let width = left + cw * xs.len() as f64 + 30.0;
-    let height = top + ch * ys.len() as f64 + 60.0;
+    let width =
+        (left + cw * xs.len() as f64 + 30.0).max(left + 7.6 * title.chars().count() as f64 + 20.0);
+    let height = top + ch * ys.len() as f64 + 76.0;
     let mut s = String::new();
     let _ = write!(
         s,
@@ -203,13 +220,10 @@ pub fn heat_map(
         // the largest y at the top
         let py = top + ch * (ys.len() - 1 - j) as f64;
         let (fill, text) = match v {
-            Some(v) => {
-                let u = if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
-                (colour(u), format!("{v:.3}"))
-            }
+            Some(v) => (colour(shade(v)), format!("{v:.4}")),
             None => ("#dddddd".to_string(), "—".to_string()),
         };
-        let ink = if v.is_some_and(|v| hi > lo && (v - lo) / (hi - lo) > 0.6) {
+        let ink = if v.is_some_and(|v| shade(v) > 0.6) {
             "black"
         } else {
             "white"
@@ -247,6 +261,18 @@ pub fn heat_map(
         escape(x_name),
         top + ch * ys.len() as f64 / 2.0,
         escape(y_name)
+    );
+    let note = if log {
+        "colour: log scale"
+    } else {
+        "colour: linear scale"
+    };
+    s.insert_str(
+        s.len() - "</svg>\n".len(),
+        &format!(
+            "<text x=\"{left}\" y=\"{:.1}\" fill=\"#555\">{note}</text>",
+            top + ch * ys.len() as f64 + 62.0
+        ),
     );
     s
 }
