@@ -184,7 +184,7 @@ pub fn heat_map(
     // values spanning more than a decade are coloured on a log scale
     let log = lo > 0.0 && hi / lo > 10.0;
     let shade = |v: f64| {
-        if !(hi > lo) {
+        if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
             0.5
         } else if log {
             (v.ln() - lo.ln()) / (hi.ln() - lo.ln())
