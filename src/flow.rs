@@ -28,6 +28,14 @@ pub trait IncidentFlow: Send + Sync {
     /// ended (a vented bubble).
     fn sample(&self, point: [f64; 3], time: f64) -> FlowSample;
 
+    /// The flow at every one of `points` at one `time`, into `out` (cleared first): the same
+    /// samples as [`sample`](Self::sample) point by point, which is what the default does; a
+    /// flow whose state depends on time only (a bubble history) works it out once.
+    fn sample_many(&self, points: &[[f64; 3]], time: f64, out: &mut Vec<FlowSample>) {
+        out.clear();
+        out.extend(points.iter().map(|&p| self.sample(p, time)));
+    }
+
     /// Whether the flow still acts at `time` (false once a bubble has vented).
     fn is_active(&self, _time: f64) -> bool {
         true

@@ -259,6 +259,25 @@ impl IncidentFlow for BubbleFlow {
         )
     }
 
+    fn sample_many(&self, points: &[[f64; 3]], time: f64, out: &mut Vec<FlowSample>) {
+        out.clear();
+        // the bubble's state is interpolated once for all points
+        let Some(k) = self.kinematics(time) else {
+            out.resize(points.len(), FlowSample::default());
+            return;
+        };
+        let d = self.history.dynamics();
+        out.extend(points.iter().map(|&point| {
+            flow_of_kinematics(
+                &k,
+                point,
+                d.water.density_kg_m3,
+                &d.boundaries,
+                self.options,
+            )
+        }));
+    }
+
     fn is_active(&self, time: f64) -> bool {
         self.history.is_active(time)
     }

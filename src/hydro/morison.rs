@@ -61,6 +61,11 @@ pub struct HydroModel {
     integrals: Vec<ElementIntegrals>,
     tracker: RegimeTracker,
     strips: Vec<StripState>,
+    /// Scratch: the points the flow is sampled at (strips, then the convective-gradient
+    /// offsets), m.
+    sample_points: Vec<[f64; 3]>,
+    /// Scratch: the flow samples at `sample_points`.
+    samples: Vec<crate::flow::FlowSample>,
     notes: Vec<String>,
 }
 
@@ -227,6 +232,8 @@ impl HydroModel {
             integrals,
             tracker,
             strips: vec![StripState::default(); n],
+            sample_points: Vec::with_capacity(7 * n),
+            samples: Vec::with_capacity(7 * n),
             notes,
         })
     }
@@ -350,10 +357,14 @@ impl HydroModel {
     /// `gradients`), after checking that every section is still under water.
     fn sample(&mut self, s: &Kinematics, gradients: bool) -> Result<(), ModelError> {
         self.check_dimension(s)?;
-        for i in 0..self.geometry.len() {
+        let n = self.geometry.len();
+        let mut points = std::mem::take(&mut self.sample_points);
+        points.clear();
+        for i in 0..n {
             let p = self.position(i, s.x);
             let top = p[2] + 0.5 * self.geometry.diameter[i];
             if !top.is_finite() || top >= 0.0 {
+                self.sample_points = points;
                 return Err(ModelError::Invalid {
                     model: self.name.clone(),
                     reason: format!(
@@ -362,21 +373,39 @@ impl HydroModel {
                     ),
                 });
             }
-            let sample = self.flow.sample(p, s.time);
+            points.push(p);
+        }
+        let convective_gradients = self.convective && gradients;
+        if convective_gradients {
+            // central differences of the convective acceleration: ±h along x, y, z per strip
+            for i in 0..n {
+                let p = points[i];
+                let h = CONVECTIVE_GRADIENT_STEP * self.geometry.diameter[i];
+                for k in 0..3 {
+                    let (mut plus, mut minus) = (p, p);
+                    plus[k] += h;
+                    minus[k] -= h;
+                    points.push(plus);
+                    points.push(minus);
+                }
+            }
+        }
+        let mut samples = std::mem::take(&mut self.samples);
+        self.flow.sample_many(&points, s.time, &mut samples);
+        for i in 0..n {
+            let sample = samples[i];
             let mut acceleration = sample.local_acceleration;
             let mut gradient = sample.acceleration_gradient;
             if self.convective {
                 for (a, c) in acceleration.iter_mut().zip(sample.convective_acceleration) {
                     *a += c;
                 }
-                if gradients {
+                if convective_gradients {
                     let h = CONVECTIVE_GRADIENT_STEP * self.geometry.diameter[i];
                     for k in 0..3 {
-                        let (mut plus, mut minus) = (p, p);
-                        plus[k] += h;
-                        minus[k] -= h;
-                        let cp = self.flow.sample(plus, s.time).convective_acceleration;
-                        let cm = self.flow.sample(minus, s.time).convective_acceleration;
+                        let at = n + 6 * i + 2 * k;
+                        let cp = samples[at].convective_acceleration;
+                        let cm = samples[at + 1].convective_acceleration;
                         for (row, (p_m, m_m)) in gradient.iter_mut().zip(cp.iter().zip(&cm)) {
                             row[k] += (p_m - m_m) / (2.0 * h);
                         }
@@ -395,6 +424,8 @@ impl HydroModel {
                 relative_velocity: relative,
             };
         }
+        self.sample_points = points;
+        self.samples = samples;
         Ok(())
     }
 
