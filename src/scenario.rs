@@ -146,8 +146,8 @@ impl Scenario {
             )?);
             wet_mass_matrix = Some(wet_mass);
             water_models.push(Box::new(model));
-            if bubble_flow.is_some() {
-                water_models.push(Box::new(crate::bubble::BubbleProbe::new(flow)));
+            if let Some(b) = &bubble_flow {
+                builder.set_bubble(b.clone());
             }
         }
         for (i, d) in config.damping.iter().enumerate() {

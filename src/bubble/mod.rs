@@ -36,7 +36,6 @@ pub mod error;
 pub mod flow;
 pub mod history;
 pub mod integrator;
-pub mod probe;
 pub mod report;
 pub mod setup;
 pub mod shock;
@@ -53,7 +52,6 @@ pub use flow::{BubbleFlow, BubbleKinematics, FlowOptions};
 pub use history::{
     BubbleHistory, BubbleModel, BubbleState, InitialState, RetentionOf, StopRule, Termination,
 };
-pub use probe::BubbleProbe;
 pub use report::{bubble_report, render_text, BubbleReport};
 pub use setup::PreparedBubble;
 pub use similitude::{Similitude, SimilitudeConstants};
