@@ -112,6 +112,9 @@ enum Command {
         #[arg(long, default_value = "compare.rrd")]
         rrd: PathBuf,
     },
+    /// Runs a parameter sweep: every point locally (all cores, resumable), one point or chunk
+    /// (what a Slurm array task runs), a Slurm job array (`--slurm`), or the table (`--collect`).
+    Sweep(whipsim::sweep::SweepArgs),
     /// Prints the resolved config (every default filled in) of a run config, or of every case
     /// of a study file (default: the embedded main job's cases).
     Config {
@@ -309,6 +312,7 @@ fn main() -> Result<()> {
             println!("overlay: {}", rrd.display());
             Ok(())
         }
+        Some(Command::Sweep(args)) => whipsim::sweep::sweep_main(&args),
         Some(Command::Config { config }) => {
             let (text, name) = match &config {
                 Some(path) => (
