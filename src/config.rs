@@ -19,7 +19,9 @@
 
 use crate::damping::{DampingConfig, ModeRef};
 use crate::dof::NodeDof;
-use crate::error::{require_non_negative, require_positive, ConfigError, InvalidField};
+use crate::error::{
+    require_in_range, require_non_negative, require_positive, ConfigError, InvalidField,
+};
 use crate::hull::HullConfig;
 use crate::solver::{NewmarkParameters, NewtonSettings};
 
@@ -78,12 +80,32 @@ impl SolverConfig {
         }
     }
 
-    /// Number of steps: ⌈duration/Δt⌉.
+    /// Number of steps: ⌈duration/Δt⌉ (the last one shortened by [`SolverConfig::time_grid`]
+    /// so that it lands on the duration).
     pub fn steps(&self) -> usize {
-        (self.duration_s / self.dt_s - 1e-9).ceil().max(0.0) as usize
+        let n = (self.duration_s / self.dt_s - 1e-9).ceil();
+        if n.is_finite() && n >= 1.0 {
+            n.min(usize::MAX as f64) as usize
+        } else {
+            0
+        }
     }
 
-    /// Checks the values.
+    /// The time grid the run uses: [`SolverConfig::steps`] equal steps ending exactly at
+    /// `duration_s`. When `dt_s` does not divide the duration the step is shortened to
+    /// `duration_s / steps` (never lengthened, so accuracy and stability only improve) and
+    /// `adjusted` says so.
+    pub fn time_grid(&self) -> TimeGrid {
+        let steps = self.steps().max(1);
+        let dt_s = self.duration_s / steps as f64;
+        TimeGrid {
+            steps,
+            dt_s,
+            adjusted: (dt_s - self.dt_s).abs() > 1e-9 * self.dt_s,
+        }
+    }
+
+    /// Checks the values against their ranges (see [`crate::preflight::ranges`]).
     pub fn validate(&self) -> Result<(), InvalidField> {
         require_positive("solver.dt_s", self.dt_s)?;
         require_positive("solver.duration_s", self.duration_s)?;
@@ -94,6 +116,45 @@ impl SolverConfig {
                 "solver.gamma",
                 self.gamma,
                 "γ < ½ adds negative numerical damping (energy grows); use γ ≥ ½",
+            ));
+        }
+        if self.gamma > 1.0 {
+            return Err(InvalidField::new(
+                "solver.gamma",
+                self.gamma,
+                "must lie in [½, 1]: γ > 1 damps every mode numerically beyond use \
+                 (½ keeps energy; the HHT/Wilson range stays below 1)",
+            ));
+        }
+        require_in_range("solver.beta", self.beta, 1e-6, 1.0, "")?;
+        if self.dt_s < 1e-9 {
+            return Err(InvalidField::new(
+                "solver.dt_s",
+                self.dt_s,
+                "must be at least 1e-9 s",
+            ));
+        }
+        if self.duration_s > crate::preflight::ranges::MAX_TIME_S {
+            return Err(InvalidField::new(
+                "solver.duration_s",
+                self.duration_s,
+                format!(
+                    "more than {:e} s (and {} steps of Δt = {} s is more than 5e7)",
+                    crate::preflight::ranges::MAX_TIME_S,
+                    self.steps(),
+                    self.dt_s
+                ),
+            ));
+        }
+        if self.dt_s > self.duration_s {
+            return Err(InvalidField::new(
+                "solver.dt_s",
+                self.dt_s,
+                format!(
+                    "must not exceed solver.duration_s = {} s: one step would run past the \
+                     end and skip everything in between",
+                    self.duration_s
+                ),
             ));
         }
         if self.steps() > 50_000_000 {
@@ -132,6 +193,17 @@ impl SolverConfig {
         }
         Ok(())
     }
+}
+
+/// The steps a run takes: `steps` steps of `dt_s` (s), the last ending at the duration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeGrid {
+    /// Number of steps.
+    pub steps: usize,
+    /// The step, s (`duration_s / steps`).
+    pub dt_s: f64,
+    /// Whether `dt_s` differs from the configured step (which did not divide the duration).
+    pub adjusted: bool,
 }
 
 /// `[initial]`: start the hull whipping in one of its dry modes.
@@ -265,6 +337,15 @@ impl RunConfig {
             require_positive(&format!("impulse[{i}].duration_s"), p.duration_s)?;
             require_non_negative(&format!("impulse[{i}].start_s"), p.start_s)?;
         }
+        if self.name.chars().count() > 100 {
+            return Err(InvalidField::new(
+                "name",
+                format!("{} characters", self.name.chars().count()),
+                "at most 100 characters (it names the recordings folder)",
+            ));
+        }
+        crate::preflight::ranges::check_hull(self)?;
+        crate::preflight::ranges::check_loads(self)?;
         Ok(())
     }
 }

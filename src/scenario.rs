@@ -8,6 +8,7 @@ use crate::flow::{IncidentFlow, StillWater};
 use crate::force::point::PrescribedLoad;
 use crate::hull::{Hull, HullStructure};
 use crate::modal::{ModalAnalysis, ModeKind};
+use crate::preflight::{check_newmark, CostEstimate, SizeLimit};
 use crate::solver::{Analysis, StepFailure};
 use crate::system::{System, SystemBuilder};
 use std::sync::Arc;
@@ -81,17 +82,47 @@ pub struct Scenario {
 }
 
 impl Scenario {
-    /// Builds the scenario.
+    /// Builds the scenario within the default size limit ([`SizeLimit::DEFAULT`]).
     pub fn build(config: RunConfig) -> Result<Self, SetupError> {
+        Self::build_with(config, SizeLimit::DEFAULT)
+    }
+
+    /// Builds the scenario; a model whose estimated cost ([`CostEstimate`]) exceeds `limit`
+    /// is refused before anything is allocated. The time step is shortened when it does not
+    /// divide the duration ([`crate::config::SolverConfig::time_grid`], with a warning), and
+    /// the Newmark parameters are checked against the hull's highest frequency.
+    pub fn build_with(mut config: RunConfig, limit: SizeLimit) -> Result<Self, SetupError> {
         config.validate()?;
+        let estimate = CostEstimate::of(&config)?;
+        limit.check(&estimate)?;
+        let mut warnings = Vec::new();
+        let grid = config.solver.time_grid();
+        if grid.adjusted {
+            warnings.push(format!(
+                "solver.dt_s = {} s does not divide solver.duration_s = {} s: the run takes {} \
+                 steps of {} s so that the last one lands on {} s",
+                config.solver.dt_s,
+                config.solver.duration_s,
+                grid.steps,
+                grid.dt_s,
+                config.solver.duration_s
+            ));
+            config.solver.dt_s = grid.dt_s;
+        }
         let hull = Arc::new(config.hull.build()?);
         let dry_modes = dry_modes(&hull)?;
+        let omega_max = dry_modes.modes.iter().fold(0.0f64, |m, mode| {
+            m.max(2.0 * std::f64::consts::PI * mode.frequency_hz)
+        });
+        let solver = &config.solver;
+        if let Some(note) = check_newmark(solver.gamma, solver.beta, solver.dt_s, omega_max)? {
+            warnings.push(format!("{note} (ω_max of the dry hull modes)"));
+        }
         let mut builder = SystemBuilder::new(hull.dof_names());
         builder.push(Box::new(HullStructure::new(hull.clone())));
         for (i, d) in config.damping.iter().enumerate() {
             builder.push(d.build(&format!("damping[{i}]"), &hull, &dry_modes)?);
         }
-        let mut warnings = Vec::new();
         let mut wet_modes = None;
         let mut bubble_flow = None;
         let mut wet_mass_matrix = None;

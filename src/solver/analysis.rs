@@ -1,9 +1,10 @@
 //! The analysis loop: owns the iteration over steps, books energy and notifies observers
 //! (the algorithm itself never calls them).
 
-use super::newmark::{Newmark, NewmarkParameters, NewtonSettings, StepFailure};
+use super::newmark::{FailureReason, Newmark, NewmarkParameters, NewtonSettings, StepFailure};
 use super::observer::{IterationEvent, Observer, RunEnd, RunStart, StepEvent};
 use crate::energy::{EnergyLedger, EnergySnapshot};
+use crate::finite::first_non_finite;
 use crate::system::System;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -119,6 +120,16 @@ impl Analysis {
             },
             Ok(()) => self.run_steps(steps, observer),
         };
+        // a run is never `completed` with a non-finite number in its report
+        let end = match (&end, first_non_finite(self.ledger.snapshot())) {
+            (RunEnd::Completed { .. }, Some(bad)) => RunEnd::Failed(Box::new(StepFailure::new(
+                self.step,
+                self.integrator.time,
+                FailureReason::Model(format!("the energy ledger is non-finite: energy.{bad}")),
+                Vec::new(),
+            ))),
+            _ => end,
+        };
         let wall = started.elapsed().as_secs_f64();
         let last = self.event();
         let end = match observer.on_end(&end, &last) {
@@ -167,6 +178,17 @@ impl Analysis {
                         self.system.component_forces(),
                         &stored,
                     );
+                    // numerical failure is failure: a non-finite state or energy ends the run
+                    if let Some(bad) = self.non_finite_state() {
+                        return RunEnd::Failed(Box::new(StepFailure::new(
+                            index,
+                            self.integrator.time,
+                            FailureReason::Model(format!(
+                                "the step produced a non-finite value: {bad}"
+                            )),
+                            log,
+                        )));
+                    }
                     let mut event = self.event();
                     event.iterations = log.len().saturating_sub(1);
                     if let Err(e) = observer.on_step(&event) {
@@ -186,6 +208,22 @@ impl Analysis {
             steps: self.step,
             time: self.integrator.time,
         }
+    }
+
+    /// The first non-finite state entry or energy-ledger value, as `path = value`.
+    fn non_finite_state(&self) -> Option<String> {
+        let state = [
+            ("x", &self.integrator.x),
+            ("v", &self.integrator.v),
+            ("a", &self.integrator.a),
+        ];
+        for (name, values) in state {
+            if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+                let dof = self.system.dof_names().get(i).cloned().unwrap_or_default();
+                return Some(format!("{name}[{i}] ({dof}) = {}", values[i]));
+            }
+        }
+        first_non_finite(self.ledger.snapshot()).map(|f| format!("energy.{f}"))
     }
 
     fn emit_iterations(

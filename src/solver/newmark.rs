@@ -223,7 +223,7 @@ pub struct StepFailure {
 }
 
 impl StepFailure {
-    fn new(
+    pub(crate) fn new(
         step: usize,
         time: f64,
         reason: FailureReason,

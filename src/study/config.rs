@@ -20,6 +20,9 @@ use crate::config::RunConfig;
 use crate::error::{ConfigError, InvalidField};
 use crate::scenario::SetupError;
 
+/// Longest study or case name, characters (each names a folder of the recordings).
+pub const MAX_NAME_CHARS: usize = 100;
+
 /// `[study]`.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -131,12 +134,38 @@ impl StudyFile {
         } else {
             self.case.clone()
         };
+        let study = &self.study.name;
+        let study_ok = !study.is_empty()
+            && study.len() <= MAX_NAME_CHARS
+            && !study.starts_with('.')
+            && study
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-'));
+        if !study_ok {
+            return Err(ConfigError::invalid(
+                "study.name",
+                if study.len() > 40 {
+                    format!(
+                        "{}… ({} characters)",
+                        &study[..study.floor_char_boundary(40)],
+                        study.len()
+                    )
+                } else {
+                    study.clone()
+                },
+                format!(
+                    "use 1–{MAX_NAME_CHARS} letters, digits, `.`, `_` and `-`, not starting \
+                     with `.` (it names the recordings folder)"
+                ),
+            ));
+        }
         let mut names = std::collections::HashSet::new();
         specs
             .iter()
             .enumerate()
             .map(|(i, spec)| {
                 let ok = !spec.name.is_empty()
+                    && spec.name.len() <= MAX_NAME_CHARS
                     && spec
                         .name
                         .chars()
@@ -145,7 +174,10 @@ impl StudyFile {
                     return Err(ConfigError::invalid(
                         format!("case[{i}].name"),
                         &spec.name,
-                        "use letters, digits, `_` and `-` only",
+                        format!(
+                            "use 1–{MAX_NAME_CHARS} letters, digits, `_` and `-` (it names a \
+                             folder)"
+                        ),
                     ));
                 }
                 if !names.insert(spec.name.clone()) {

@@ -324,7 +324,7 @@ pub fn run_case(
             (0.0f64, 0.0f64),
             |(m, mx), (&v, &x)| if v > m { (v, x) } else { (m, mx) },
         );
-    let summary = CaseSummary {
+    let mut summary = CaseSummary {
         name: case.name.clone(),
         description: case.description.clone(),
         status: report.status.clone(),
@@ -355,6 +355,13 @@ pub fn run_case(
         notes,
         recording_dir,
     };
+    // a case is never `completed` with a non-finite number in its summary
+    if summary.status == "completed" {
+        if let Some(bad) = crate::finite::first_non_finite(&summary) {
+            summary.status = "failed".into();
+            summary.message = format!("failed: a non-finite value in the case summary: {bad}");
+        }
+    }
     if let Some(dir) = &case_dir {
         // the recorder wrote summary.json (steps, iterations, wall time, ledger); add the study's
         let mut value = std::fs::read_to_string(dir.summary())
