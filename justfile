@@ -28,3 +28,8 @@ run config:
 # Run a study binary: `just study dry_whipping`.
 study name:
     cargo run --release --bin {{name}}
+
+# The long fuzz campaign (issue 12): 1e6 mutated configs in process, 0 violations expected.
+# `just fuzz 100000` for a shorter one; WHIPSIM_FUZZ_THREADS=2 to use two cores.
+fuzz cases="1000000":
+    WHIPSIM_FUZZ_CASES={{cases}} cargo run --release --example fuzz

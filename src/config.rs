@@ -281,6 +281,24 @@ pub struct Environment {
     pub hull_axis_depth_m: f64,
 }
 
+/// Reads a config file as text: a read error names the path, text that is not UTF-8 names
+/// the byte offset of the first invalid byte.
+pub fn read_text(path: &std::path::Path) -> Result<String, ConfigError> {
+    let io = |message: String| ConfigError::Io {
+        path: path.display().to_string(),
+        message,
+    };
+    let bytes = std::fs::read(path).map_err(|e| io(e.to_string()))?;
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let line = 1 + e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count();
+        io(format!(
+            "not UTF-8 text: invalid byte 0x{:02x} at byte offset {at} (line {line})",
+            e.as_bytes()[at]
+        ))
+    })
+}
+
 fn default_name() -> String {
     "run".into()
 }
@@ -296,10 +314,7 @@ impl RunConfig {
 
     /// Reads and parses a file.
     pub fn from_file(path: &std::path::Path) -> Result<Self, ConfigError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        let text = read_text(path)?;
         Self::from_toml(&text, &path.display().to_string())
     }
 

@@ -31,6 +31,7 @@ pub mod damping;
 pub mod dof;
 pub mod energy;
 pub mod error;
+pub mod exit;
 pub mod finite;
 pub mod flow;
 pub mod force;

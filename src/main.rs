@@ -16,7 +16,15 @@ const DEFAULT_STUDY: &str = include_str!("../studies/bubble_pulse.toml");
 ///
 /// With no command, runs the main job on the embedded default submarine.
 #[derive(Parser, Debug)]
-#[command(version, about, long_about = None)]
+#[command(
+    version,
+    about,
+    long_about = None,
+    after_help = "Exit status: 0 success; 1 a run that failed (a diverged step, a case that did \
+                  not complete, an unwritable recording); 2 bad input (a refused field, a config \
+                  that cannot be read or parsed, a bad command line). A closed stdout \
+                  (`whipsim run … | head`) ends quietly (status 141 from SIGPIPE)."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -33,6 +41,9 @@ enum Command {
         /// Print the run summary as JSON instead of a table.
         #[arg(long)]
         json: bool,
+        /// Raise the model size limit (2 GB, 2 min of set-up) to 16 GB and 12 h.
+        #[arg(long)]
+        allow_large: bool,
     },
     /// Prints the natural frequencies and mode kinds of a hull (dry, and wet when a
     /// hydrodynamic model is configured).
@@ -46,6 +57,9 @@ enum Command {
         /// Number of modes to list (all by default).
         #[arg(long)]
         count: Option<usize>,
+        /// Raise the model size limit (2 GB, 2 min of set-up) to 16 GB and 12 h.
+        #[arg(long)]
+        allow_large: bool,
     },
     /// Bubble calculator: similitude period and radius of a charge, and the simulated bubble
     /// history in brief (each maximum and minimum, migration per pulse, venting).
@@ -106,8 +120,7 @@ enum Command {
 fn load(config: &Option<PathBuf>) -> Result<RunConfig> {
     let (text, name) = match config {
         Some(path) => (
-            std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read {}", path.display()))?,
+            whipsim::config::read_text(path)?,
             path.display().to_string(),
         ),
         None => (DEFAULT_STUDY.to_string(), "<embedded default>".to_string()),
@@ -140,9 +153,14 @@ fn modes_json(modal: &ModalAnalysis, count: Option<usize>) -> serde_json::Value 
     serde_json::Value::Array(list)
 }
 
-fn modes(config: &Option<PathBuf>, json: bool, count: Option<usize>) -> Result<()> {
+fn modes(
+    config: &Option<PathBuf>,
+    json: bool,
+    count: Option<usize>,
+    allow_large: bool,
+) -> Result<()> {
     let cfg = load(config)?;
-    let scenario = Scenario::build(cfg)?;
+    let scenario = build(cfg, allow_large)?;
     let dry = &scenario.dry_modes;
     if json {
         let mut out = serde_json::json!({ "dry": modes_json(dry, count) });
@@ -202,10 +220,20 @@ fn modes(config: &Option<PathBuf>, json: bool, count: Option<usize>) -> Result<(
     Ok(())
 }
 
-fn run(config: &Option<PathBuf>, json: bool) -> Result<()> {
+/// Builds a scenario within the size limit, announcing a large model's cost first.
+fn build(cfg: RunConfig, allow_large: bool) -> Result<Scenario> {
+    if let Ok(estimate) = whipsim::preflight::CostEstimate::of(&cfg) {
+        if estimate.is_large() {
+            eprintln!("note: a large model: {estimate}");
+        }
+    }
+    let limit = whipsim::preflight::SizeLimit::new(allow_large);
+    Scenario::build_with(cfg, limit).context("setting the run up")
+}
+
+fn run(config: &Option<PathBuf>, json: bool, allow_large: bool) -> Result<()> {
     if let Some(path) = config {
-        let text = std::fs::read_to_string(path)
-            .with_context(|| format!("cannot read {}", path.display()))?;
+        let text = whipsim::config::read_text(path)?;
         if is_study(&text) {
             let mut args = whipsim::study::StudyArgs::parse_from(["whipsim"]);
             args.json = json;
@@ -214,9 +242,12 @@ fn run(config: &Option<PathBuf>, json: bool) -> Result<()> {
     }
     let cfg = load(config)?;
     let steps = cfg.solver.steps();
-    let scenario = Scenario::build(cfg).context("setting the run up")?;
+    let scenario = build(cfg, allow_large)?;
     for note in scenario.system.notes() {
         eprintln!("note: {note}");
+    }
+    for warning in &scenario.warnings {
+        eprintln!("warning: {warning}");
     }
     let (mut analysis, _hull, _modes, _cfg) = scenario.into_analysis()?;
     let report = analysis.run(steps, &mut whipsim::solver::NoObserver);
@@ -254,20 +285,28 @@ fn run(config: &Option<PathBuf>, json: bool) -> Result<()> {
     Ok(())
 }
 
-fn main() -> Result<()> {
-    let cli = Cli::parse();
+fn main() -> std::process::ExitCode {
+    whipsim::exit::main(|| dispatch(Cli::parse()))
+}
+
+fn dispatch(cli: Cli) -> Result<()> {
     match cli.command {
         None => {
             // the main job: the bubble-pulse study on the embedded default submarine
             let args = whipsim::study::StudyArgs::parse_from(["whipsim"]);
             whipsim::study::cli::run_from_args(&args, DEFAULT_STUDY, "studies/bubble_pulse.toml")
         }
-        Some(Command::Run { config, json }) => run(&config, json),
+        Some(Command::Run {
+            config,
+            json,
+            allow_large,
+        }) => run(&config, json, allow_large),
         Some(Command::Modes {
             config,
             json,
             count,
-        }) => modes(&config, json, count),
+            allow_large,
+        }) => modes(&config, json, count, allow_large),
         Some(Command::Bubble {
             charge,
             mass,

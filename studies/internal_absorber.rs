@@ -2,9 +2,11 @@
 //! `recordings/internal_absorber/<run-id>/<case>/` and prints the energy and damping table.
 //! `--help` lists the options (`--record`, `--case`, `--jobs`, `--config`, …).
 
-fn main() -> anyhow::Result<()> {
-    whipsim::study::study_main(
-        include_str!("internal_absorber.toml"),
-        "studies/internal_absorber.toml",
-    )
+fn main() -> std::process::ExitCode {
+    whipsim::exit::main(|| {
+        whipsim::study::study_main(
+            include_str!("internal_absorber.toml"),
+            "studies/internal_absorber.toml",
+        )
+    })
 }

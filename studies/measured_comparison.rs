@@ -3,10 +3,12 @@
 //! case beside it and reports error figures per bubble period, in a table, `summary.json`, SVG
 //! figures and a `.rrd` overlay. `--help` lists the options; `--measured FILE` reads your own.
 
-fn main() -> anyhow::Result<()> {
-    whipsim::study::comparison_main(
-        include_str!("measured_comparison.toml"),
-        &[("bubble_pulse", include_str!("bubble_pulse.toml"))],
-        include_str!("data/synthetic_gauges.csv"),
-    )
+fn main() -> std::process::ExitCode {
+    whipsim::exit::main(|| {
+        whipsim::study::comparison_main(
+            include_str!("measured_comparison.toml"),
+            &[("bubble_pulse", include_str!("bubble_pulse.toml"))],
+            include_str!("data/synthetic_gauges.csv"),
+        )
+    })
 }

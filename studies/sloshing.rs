@@ -2,6 +2,8 @@
 //! `recordings/sloshing/<run-id>/<case>/` and prints the energy and damping table.
 //! `--help` lists the options (`--record`, `--case`, `--jobs`, `--config`, …).
 
-fn main() -> anyhow::Result<()> {
-    whipsim::study::study_main(include_str!("sloshing.toml"), "studies/sloshing.toml")
+fn main() -> std::process::ExitCode {
+    whipsim::exit::main(|| {
+        whipsim::study::study_main(include_str!("sloshing.toml"), "studies/sloshing.toml")
+    })
 }

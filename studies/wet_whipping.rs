@@ -2,9 +2,11 @@
 //! `recordings/wet_whipping/<run-id>/<case>/` and prints the energy and damping table.
 //! `--help` lists the options (`--record`, `--case`, `--jobs`, `--config`, …).
 
-fn main() -> anyhow::Result<()> {
-    whipsim::study::study_main(
-        include_str!("wet_whipping.toml"),
-        "studies/wet_whipping.toml",
-    )
+fn main() -> std::process::ExitCode {
+    whipsim::exit::main(|| {
+        whipsim::study::study_main(
+            include_str!("wet_whipping.toml"),
+            "studies/wet_whipping.toml",
+        )
+    })
 }

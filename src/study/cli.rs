@@ -214,8 +214,7 @@ pub fn study_main(embedded: &str, source_name: &str) -> anyhow::Result<()> {
 pub fn run_from_args(args: &StudyArgs, embedded: &str, source_name: &str) -> anyhow::Result<()> {
     let file = match &args.config {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
+            let text = crate::config::read_text(path)?;
             StudyFile::from_toml(&text, &path.display().to_string())?
         }
         None => StudyFile::from_toml(embedded, source_name)?,
@@ -282,15 +281,26 @@ pub fn run_from_args(args: &StudyArgs, embedded: &str, source_name: &str) -> any
     for e in &errors {
         eprintln!("error: {e}");
     }
-    let failed: Vec<&str> = ok
-        .iter()
-        .filter(|o| o.summary.status != "completed")
-        .map(|o| o.summary.name.as_str())
+    // the selected cases, in the order of the outcomes: name the ones that failed to start too
+    let selected: Vec<String> = file
+        .cases()?
+        .into_iter()
+        .map(|c| c.name)
+        .filter(|n| options.only.is_empty() || options.only.contains(n))
         .collect();
-    if !errors.is_empty() || !failed.is_empty() {
+    let failed: Vec<String> = outcomes
+        .iter()
+        .zip(&selected)
+        .filter_map(|(o, name)| match o {
+            Ok(o) if o.summary.status == "completed" => None,
+            Ok(o) => Some(format!("{} ({})", o.summary.name, o.summary.status)),
+            Err(_) => Some(format!("{name} (did not start)")),
+        })
+        .collect();
+    if !failed.is_empty() {
         anyhow::bail!(
             "{} case(s) did not complete: {}",
-            errors.len() + failed.len(),
+            failed.len(),
             failed.join(", ")
         );
     }

@@ -404,7 +404,9 @@ pub fn run_study(
     }
     let study = file.study.name.clone();
     let run_id = if options.recording.is_some() {
-        std::fs::create_dir_all(options.root.join(&study))?;
+        let dir = options.root.join(&study);
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", dir.display()))?;
         RunDirectory::next_run_id(&options.root, &study)?
     } else {
         "unrecorded".to_string()
@@ -472,13 +474,17 @@ pub fn study_dir(options: &RunOptions, study: &str, run_id: &str) -> PathBuf {
     }
 }
 
-/// Writes `value` as pretty JSON to `path`.
+/// Writes `value` as pretty JSON to `path`; an error names the path.
 pub fn write_json(path: &Path, value: &serde_json::Value) -> std::io::Result<()> {
+    let named = |e: std::io::Error, what: &Path| {
+        std::io::Error::new(e.kind(), format!("{}: {e}", what.display()))
+    };
     if let Some(parent) = path.parent() {
-        std::fs::create_dir_all(parent)?;
+        std::fs::create_dir_all(parent).map_err(|e| named(e, parent))?;
     }
     std::fs::write(
         path,
         serde_json::to_string_pretty(value).unwrap_or_default(),
     )
+    .map_err(|e| named(e, path))
 }

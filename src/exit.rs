@@ -1,0 +1,65 @@
+//! How the binaries end: exit status 0 on success, 2 for bad input (a refused field, a config
+//! that does not parse or cannot be read, a bad command line), 1 for a run that failed (a
+//! diverged step, a case that did not complete, a recording that could not be written); a
+//! closed stdout (`whipsim run … | head`) ends the program quietly by SIGPIPE, status 141 in
+//! the shell, never a panic.
+
+use crate::error::{ConfigError, InvalidField};
+use std::process::ExitCode;
+
+/// Exit status of a run that failed.
+pub const RUN_FAILED: u8 = 1;
+/// Exit status of bad input.
+pub const BAD_INPUT: u8 = 2;
+
+/// The exit status for `error`: [`BAD_INPUT`] when its chain holds a refused field or an
+/// unreadable config, else [`RUN_FAILED`].
+pub fn status_of(error: &anyhow::Error) -> u8 {
+    let bad_input = error.chain().any(|cause| {
+        cause.is::<InvalidField>()
+            || cause.is::<ConfigError>()
+            || matches!(
+                cause.downcast_ref::<crate::scenario::SetupError>(),
+                Some(crate::scenario::SetupError::Config(_))
+            )
+            || matches!(
+                cause.downcast_ref::<crate::bubble::BubbleError>(),
+                Some(crate::bubble::BubbleError::Config(_))
+            )
+            || matches!(
+                cause.downcast_ref::<crate::recording::RecordingError>(),
+                Some(crate::recording::RecordingError::InvalidSetting(_))
+            )
+    });
+    if bad_input {
+        BAD_INPUT
+    } else {
+        RUN_FAILED
+    }
+}
+
+/// Restores the default action of SIGPIPE (Rust ignores it, so that a write to a closed pipe
+/// returns an error — which `println!` turns into a panic). With the default a closed stdout
+/// ends the process quietly, as `head` expects. Sockets are not affected: Rust writes to them
+/// with `MSG_NOSIGNAL`.
+pub fn restore_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to SIG_DFL at start-up, before any thread is
+    // spawned, has no preconditions.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
+/// Runs a binary's body: SIGPIPE restored, an error printed with its causes on one line and
+/// mapped to its exit status.
+pub fn main(body: impl FnOnce() -> anyhow::Result<()>) -> ExitCode {
+    restore_sigpipe();
+    match body() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(status_of(&e))
+        }
+    }
+}
