@@ -32,19 +32,10 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Runs a time-domain simulation from a config file (default: the embedded default job).
-    Run {
-        /// Run config (TOML) — or a study file (with a `[study]` table: every case is run, as
-        /// by a study binary). Without it, the first case of the embedded default study.
-        #[arg(long, short)]
-        config: Option<PathBuf>,
-        /// Print the run summary as JSON instead of a table.
-        #[arg(long)]
-        json: bool,
-        /// Raise the model size limit (2 GB, 2 min of set-up) to 16 GB and 12 h.
-        #[arg(long)]
-        allow_large: bool,
-    },
+    /// Runs any whipsim file, recorded: a run config (as a one-case study), a study (every
+    /// case), the damping budget or a measured comparison — with the options every study
+    /// binary has. Without `--config`, the main job (the embedded bubble-pulse study).
+    Run(whipsim::study::StudyArgs),
     /// Prints the natural frequencies and mode kinds of a hull (dry, and wet when a
     /// hydrodynamic model is configured).
     Modes {
@@ -63,22 +54,45 @@ enum Command {
     },
     /// Bubble calculator: similitude period and radius of a charge, and the simulated bubble
     /// history in brief (each maximum and minimum, migration per pulse, venting).
+    ///
+    /// At each bubble minimum (a collapse) the bubble keeps the fraction `--retention` of its
+    /// energy: with `--retention-of total` (the default) of its total energy (gas, hydrostatic
+    /// and liquid kinetic, images included), so that the total after the minimum is η × the
+    /// total before, the loss taken from the gas; with `--retention-of gas` of its gas
+    /// internal energy alone (the convention before issue 10, which keeps slightly more than η
+    /// of the total). A bubble with little drag reaches its minimum with most of its energy in
+    /// migration; when the gas holds less than the total loss asks for, `total` is refused
+    /// with the numbers and `gas` still applies.
+    ///
+    /// With `--config FILE` the bubble is that run config's `[bubble]` section (or a study
+    /// file's `[base.bubble]`); `--charge`,
+    /// `--mass`, `--depth`, `--water-depth`, `--retention`, `--retention-of` and `--calibrate`
+    /// override its fields when given.
     Bubble {
-        /// Charge name: TNT, HBX-1, PETN, Pentolite.
-        #[arg(long, default_value = "TNT")]
-        charge: String,
-        /// Charge mass, kg.
+        /// Run config (TOML) whose `[bubble]` section to use, or a study file (`[base.bubble]`).
+        #[arg(long, short)]
+        config: Option<PathBuf>,
+        /// Charge name: TNT, HBX-1, PETN, Pentolite. Default TNT.
         #[arg(long)]
-        mass: f64,
-        /// Charge depth below the free surface, m.
+        charge: Option<String>,
+        /// Charge mass, kg (required without --config).
         #[arg(long)]
-        depth: f64,
-        /// Bubble model (hicks).
-        #[arg(long, default_value = "hicks")]
-        model: String,
-        /// Calibrate the gas to the similitude `period` or `radius`.
-        #[arg(long, default_value = "period")]
-        calibrate: String,
+        mass: Option<f64>,
+        /// Charge depth below the free surface, m (required without --config).
+        #[arg(long)]
+        depth: Option<f64>,
+        /// Bubble model (hicks). Default: the config's, or hicks.
+        #[arg(long)]
+        model: Option<String>,
+        /// Calibrate the gas to the similitude `period` or `radius`. Default period.
+        #[arg(long)]
+        calibrate: Option<String>,
+        /// Fraction η of the bubble energy kept at each minimum, in (0, 1]. Default 0.4.
+        #[arg(long)]
+        retention: Option<f64>,
+        /// Which energy η applies to: `total` (default) or `gas`.
+        #[arg(long)]
+        retention_of: Option<String>,
         /// Water depth (a rigid sea bed), m. Default: deep water.
         #[arg(long)]
         water_depth: Option<f64>,
@@ -89,7 +103,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Rebuilds a Rerun recording (.rrd) from an archived MCAP run.
+    /// Rebuilds a Rerun recording (.rrd) from an archived MCAP run: the Rerun path for an
+    /// archive (Rerun's own MCAP import shows whipsim's messages as struct columns, not plots).
     Replay {
         /// The MCAP file (`recordings/<study>/<run-id>/<case>/run.mcap`).
         mcap: PathBuf,
@@ -108,9 +123,10 @@ enum Command {
         #[arg(long, default_value = "compare.rrd")]
         rrd: PathBuf,
     },
-    /// Prints the resolved config (every default filled in) of a file or of the default job.
+    /// Prints the resolved config (every default filled in) of a run config, or of every case
+    /// of a study file (default: the embedded main job's cases).
     Config {
-        /// Run config (TOML).
+        /// Run config or study file (TOML).
         #[arg(long, short)]
         config: Option<PathBuf>,
     },
@@ -231,60 +247,6 @@ fn build(cfg: RunConfig, allow_large: bool) -> Result<Scenario> {
     Scenario::build_with(cfg, limit).context("setting the run up")
 }
 
-fn run(config: &Option<PathBuf>, json: bool, allow_large: bool) -> Result<()> {
-    if let Some(path) = config {
-        let text = whipsim::config::read_text(path)?;
-        if is_study(&text) {
-            let mut args = whipsim::study::StudyArgs::parse_from(["whipsim"]);
-            args.json = json;
-            return whipsim::study::cli::run_from_args(&args, &text, &path.display().to_string());
-        }
-    }
-    let cfg = load(config)?;
-    let steps = cfg.solver.steps();
-    let scenario = build(cfg, allow_large)?;
-    for note in scenario.system.notes() {
-        eprintln!("note: {note}");
-    }
-    for warning in &scenario.warnings {
-        eprintln!("warning: {warning}");
-    }
-    let (mut analysis, _hull, _modes, _cfg) = scenario.into_analysis()?;
-    let report = analysis.run(steps, &mut whipsim::solver::NoObserver);
-    if json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
-    } else {
-        println!("{}", report.message);
-        println!(
-            "steps {}  Newton solves {}  factorizations {}  wall {:.3} s  ({})",
-            report.steps,
-            report.counters.iterations,
-            report.counters.factorizations,
-            report.wall_time_s,
-            report.linear_solver
-        );
-        let e = &report.energy;
-        println!(
-            "energy: initial {:.4e} J  kinetic {:.4e} J  potential {:.4e} J  input {:.4e} J  dissipated {:.4e} J  balance error {:.2e} (relative)",
-            e.initial_mechanical_j, e.kinetic_j, e.potential_j, e.work_input_j, e.dissipated_j, e.balance_error_relative
-        );
-        for c in e
-            .components
-            .iter()
-            .filter(|c| c.dissipated_j.abs() > 0.0 || c.input_j != 0.0)
-        {
-            println!(
-                "  {:<32} dissipated {:>12.4e} J  input {:>12.4e} J",
-                c.name, c.dissipated_j, c.input_j
-            );
-        }
-    }
-    if report.status != "completed" {
-        anyhow::bail!("run ended: {}", report.message);
-    }
-    Ok(())
-}
-
 fn main() -> std::process::ExitCode {
     whipsim::exit::main(|| dispatch(Cli::parse()))
 }
@@ -293,14 +255,9 @@ fn dispatch(cli: Cli) -> Result<()> {
     match cli.command {
         None => {
             // the main job: the bubble-pulse study on the embedded default submarine
-            let args = whipsim::study::StudyArgs::parse_from(["whipsim"]);
-            whipsim::study::cli::run_from_args(&args, DEFAULT_STUDY, "studies/bubble_pulse.toml")
+            whipsim::study::run_args(&whipsim::study::StudyArgs::defaults(), "bubble_pulse")
         }
-        Some(Command::Run {
-            config,
-            json,
-            allow_large,
-        }) => run(&config, json, allow_large),
+        Some(Command::Run(args)) => whipsim::study::run_args(&args, "bubble_pulse"),
         Some(Command::Modes {
             config,
             json,
@@ -308,23 +265,61 @@ fn dispatch(cli: Cli) -> Result<()> {
             allow_large,
         }) => modes(&config, json, count, allow_large),
         Some(Command::Bubble {
+            config,
             charge,
             mass,
             depth,
             model,
             calibrate,
+            retention,
+            retention_of,
             water_depth,
             pulses,
             json,
         }) => {
-            let mut cfg = whipsim::bubble::BubbleConfig::new(charge, mass, depth);
-            cfg.model = model.parse().map_err(anyhow::Error::msg)?;
-            cfg.calibrate = match calibrate.as_str() {
-                "period" => whipsim::bubble::CalibrationTarget::Period,
-                "radius" => whipsim::bubble::CalibrationTarget::Radius,
-                other => anyhow::bail!("--calibrate `{other}`: use `period` or `radius`"),
+            let mut cfg = match &config {
+                Some(path) => bubble_section(path)?,
+                None => {
+                    let (Some(mass), Some(depth)) = (mass, depth) else {
+                        anyhow::bail!(
+                            "give --mass and --depth, or --config FILE with a [bubble] section"
+                        );
+                    };
+                    whipsim::bubble::BubbleConfig::new("TNT", mass, depth)
+                }
             };
-            cfg.water_depth_m = water_depth;
+            if let Some(charge) = charge {
+                cfg.charge = charge;
+            }
+            if let Some(mass) = mass {
+                cfg.mass_kg = mass;
+            }
+            if let Some(depth) = depth {
+                cfg.depth_m = depth;
+            }
+            if let Some(model) = model {
+                cfg.model = model.parse().map_err(anyhow::Error::msg)?;
+            }
+            if let Some(calibrate) = calibrate {
+                cfg.calibrate = match calibrate.as_str() {
+                    "period" => whipsim::bubble::CalibrationTarget::Period,
+                    "radius" => whipsim::bubble::CalibrationTarget::Radius,
+                    other => anyhow::bail!("--calibrate `{other}`: use `period` or `radius`"),
+                };
+            }
+            if let Some(eta) = retention {
+                cfg.energy_retention = eta;
+            }
+            if let Some(of) = retention_of {
+                cfg.energy_retention_of = match of.as_str() {
+                    "total" => whipsim::bubble::RetentionOf::Total,
+                    "gas" => whipsim::bubble::RetentionOf::Gas,
+                    other => anyhow::bail!("--retention-of `{other}`: use `total` or `gas`"),
+                };
+            }
+            if water_depth.is_some() {
+                cfg.water_depth_m = water_depth;
+            }
             let report = whipsim::bubble::bubble_report(&cfg, pulses)?;
             if json {
                 println!("{}", serde_json::to_string_pretty(&report)?);
@@ -345,9 +340,41 @@ fn dispatch(cli: Cli) -> Result<()> {
             Ok(())
         }
         Some(Command::Config { config }) => {
-            let cfg = load(&config)?;
-            print!("{}", cfg.to_toml());
+            let (text, name) = match &config {
+                Some(path) => (
+                    std::fs::read_to_string(path)
+                        .with_context(|| format!("cannot read {}", path.display()))?,
+                    path.display().to_string(),
+                ),
+                None => (DEFAULT_STUDY.to_string(), "<embedded default>".to_string()),
+            };
+            print!(
+                "{}",
+                whipsim::study::driver::resolved_configs(&text, &name)?
+            );
             Ok(())
         }
     }
+}
+
+/// The `[bubble]` table of a run config, or the `[base.bubble]` table of a study file.
+fn bubble_section(path: &std::path::Path) -> anyhow::Result<whipsim::bubble::BubbleConfig> {
+    use serde::Deserialize;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
+    let table: toml::Table =
+        toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    let (field, value) = match (
+        table.get("bubble"),
+        table.get("base").and_then(|b| b.get("bubble")),
+    ) {
+        (Some(v), _) => ("bubble", v.clone()),
+        (None, Some(v)) => ("base.bubble", v.clone()),
+        (None, None) => anyhow::bail!(
+            "{}: no [bubble] section (nor a study's [base.bubble])",
+            path.display()
+        ),
+    };
+    whipsim::bubble::BubbleConfig::deserialize(value)
+        .map_err(|e| anyhow::anyhow!("{}: [{field}]: {e}", path.display()))
 }

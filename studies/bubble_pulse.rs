@@ -3,10 +3,5 @@
 //! `--help` lists the options (`--record`, `--case`, `--jobs`, `--config`, …).
 
 fn main() -> std::process::ExitCode {
-    whipsim::exit::main(|| {
-        whipsim::study::study_main(
-            include_str!("bubble_pulse.toml"),
-            "studies/bubble_pulse.toml",
-        )
-    })
+    whipsim::exit::main(|| whipsim::study::study_main("bubble_pulse"))
 }

@@ -3,10 +3,5 @@
 //! `--help` lists the options (`--record`, `--case`, `--jobs`, `--config`, …).
 
 fn main() -> std::process::ExitCode {
-    whipsim::exit::main(|| {
-        whipsim::study::study_main(
-            include_str!("dry_whipping.toml"),
-            "studies/dry_whipping.toml",
-        )
-    })
+    whipsim::exit::main(|| whipsim::study::study_main("dry_whipping"))
 }

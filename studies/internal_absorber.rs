@@ -3,10 +3,5 @@
 //! `--help` lists the options (`--record`, `--case`, `--jobs`, `--config`, …).
 
 fn main() -> std::process::ExitCode {
-    whipsim::exit::main(|| {
-        whipsim::study::study_main(
-            include_str!("internal_absorber.toml"),
-            "studies/internal_absorber.toml",
-        )
-    })
+    whipsim::exit::main(|| whipsim::study::study_main("internal_absorber"))
 }

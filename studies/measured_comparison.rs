@@ -4,11 +4,5 @@
 //! figures and a `.rrd` overlay. `--help` lists the options; `--measured FILE` reads your own.
 
 fn main() -> std::process::ExitCode {
-    whipsim::exit::main(|| {
-        whipsim::study::comparison_main(
-            include_str!("measured_comparison.toml"),
-            &[("bubble_pulse", include_str!("bubble_pulse.toml"))],
-            include_str!("data/synthetic_gauges.csv"),
-        )
-    })
+    whipsim::exit::main(|| whipsim::study::study_main("measured_comparison"))
 }

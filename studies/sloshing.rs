@@ -3,7 +3,5 @@
 //! `--help` lists the options (`--record`, `--case`, `--jobs`, `--config`, …).
 
 fn main() -> std::process::ExitCode {
-    whipsim::exit::main(|| {
-        whipsim::study::study_main(include_str!("sloshing.toml"), "studies/sloshing.toml")
-    })
+    whipsim::exit::main(|| whipsim::study::study_main("sloshing"))
 }

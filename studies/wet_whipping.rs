@@ -3,10 +3,5 @@
 //! `--help` lists the options (`--record`, `--case`, `--jobs`, `--config`, …).
 
 fn main() -> std::process::ExitCode {
-    whipsim::exit::main(|| {
-        whipsim::study::study_main(
-            include_str!("wet_whipping.toml"),
-            "studies/wet_whipping.toml",
-        )
-    })
+    whipsim::exit::main(|| whipsim::study::study_main("wet_whipping"))
 }

@@ -36,7 +36,6 @@ pub mod error;
 pub mod flow;
 pub mod history;
 pub mod integrator;
-pub mod probe;
 pub mod report;
 pub mod setup;
 pub mod shock;
@@ -50,8 +49,9 @@ pub use config::{
 pub use dynamics::{Boundary, BoundaryKind, BubbleDynamics, Water};
 pub use error::BubbleError;
 pub use flow::{BubbleFlow, BubbleKinematics, FlowOptions};
-pub use history::{BubbleHistory, BubbleModel, BubbleState, InitialState, StopRule, Termination};
-pub use probe::BubbleProbe;
+pub use history::{
+    BubbleHistory, BubbleModel, BubbleState, InitialState, RetentionOf, StopRule, Termination,
+};
 pub use report::{bubble_report, render_text, BubbleReport};
 pub use setup::PreparedBubble;
 pub use similitude::{Similitude, SimilitudeConstants};

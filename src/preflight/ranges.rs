@@ -64,6 +64,8 @@ pub fn check_hull(config: &RunConfig) -> Result<(), InvalidField> {
             mass_per_length_kg_per_m: u.mass_per_length_kg_per_m,
             polar_inertia_per_length_kg_m: u.polar_inertia_per_length_kg_m,
             outer_diameter_m: u.outer_diameter_m,
+            rotary_inertia_y_per_length_kg_m: u.rotary_inertia_y_per_length_kg_m,
+            rotary_inertia_z_per_length_kg_m: u.rotary_inertia_z_per_length_kg_m,
         };
         check_station("hull.uniform", &station)?;
     }
