@@ -67,7 +67,7 @@ pub fn join_path(prefix: &str, path: &str) -> String {
 pub enum ConfigError {
     /// A field has a value that is not allowed.
     #[error("invalid config: `{}` = {}: {}", .0.path, .0.value, .0.reason)]
-    Invalid(#[from] InvalidField),
+    Invalid(InvalidField),
     /// The file is not valid TOML for this schema (unknown field, wrong type, …).
     #[error("cannot parse config {source_name}: {message}")]
     Parse {
@@ -84,6 +84,14 @@ pub enum ConfigError {
         /// The system's message.
         message: String,
     },
+}
+
+// not `#[from]`: that would make the field the error's source, and a cause chain would print
+// the same refusal twice
+impl From<InvalidField> for ConfigError {
+    fn from(e: InvalidField) -> Self {
+        ConfigError::Invalid(e)
+    }
 }
 
 impl ConfigError {
