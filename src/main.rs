@@ -16,7 +16,15 @@ const DEFAULT_STUDY: &str = include_str!("../studies/bubble_pulse.toml");
 ///
 /// With no command, runs the main job on the embedded default submarine.
 #[derive(Parser, Debug)]
-#[command(version, about, long_about = None)]
+#[command(
+    version,
+    about,
+    long_about = None,
+    after_help = "Exit status: 0 success; 1 a run that failed (a diverged step, a case that did \
+                  not complete, an unwritable recording); 2 bad input (a refused field, a config \
+                  that cannot be read or parsed, a bad command line). A closed stdout \
+                  (`whipsim run … | head`) ends quietly (status 141 from SIGPIPE)."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -40,6 +48,9 @@ enum Command {
         /// Number of modes to list (all by default).
         #[arg(long)]
         count: Option<usize>,
+        /// Raise the model size limit (2 GB, 2 min of set-up) to 16 GB and 12 h.
+        #[arg(long)]
+        allow_large: bool,
     },
     /// Bubble calculator: similitude period and radius of a charge, and the simulated bubble
     /// history in brief (each maximum and minimum, migration per pulse, venting).
@@ -128,8 +139,7 @@ enum Command {
 fn load(config: &Option<PathBuf>) -> Result<RunConfig> {
     let (text, name) = match config {
         Some(path) => (
-            std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read {}", path.display()))?,
+            whipsim::config::read_text(path)?,
             path.display().to_string(),
         ),
         None => (DEFAULT_STUDY.to_string(), "<embedded default>".to_string()),
@@ -162,9 +172,14 @@ fn modes_json(modal: &ModalAnalysis, count: Option<usize>) -> serde_json::Value 
     serde_json::Value::Array(list)
 }
 
-fn modes(config: &Option<PathBuf>, json: bool, count: Option<usize>) -> Result<()> {
+fn modes(
+    config: &Option<PathBuf>,
+    json: bool,
+    count: Option<usize>,
+    allow_large: bool,
+) -> Result<()> {
     let cfg = load(config)?;
-    let scenario = Scenario::build(cfg)?;
+    let scenario = build(cfg, allow_large)?;
     let dry = &scenario.dry_modes;
     if json {
         let mut out = serde_json::json!({ "dry": modes_json(dry, count) });
@@ -224,8 +239,22 @@ fn modes(config: &Option<PathBuf>, json: bool, count: Option<usize>) -> Result<(
     Ok(())
 }
 
-fn main() -> Result<()> {
-    let cli = Cli::parse();
+/// Builds a scenario within the size limit, announcing a large model's cost first.
+fn build(cfg: RunConfig, allow_large: bool) -> Result<Scenario> {
+    if let Ok(estimate) = whipsim::preflight::CostEstimate::of(&cfg) {
+        if estimate.is_large() {
+            eprintln!("note: a large model: {estimate}");
+        }
+    }
+    let limit = whipsim::preflight::SizeLimit::new(allow_large);
+    Scenario::build_with(cfg, limit).context("setting the run up")
+}
+
+fn main() -> std::process::ExitCode {
+    whipsim::exit::main(|| dispatch(Cli::parse()))
+}
+
+fn dispatch(cli: Cli) -> Result<()> {
     match cli.command {
         None => {
             // the main job: the bubble-pulse study on the embedded default submarine
@@ -236,7 +265,8 @@ fn main() -> Result<()> {
             config,
             json,
             count,
-        }) => modes(&config, json, count),
+            allow_large,
+        }) => modes(&config, json, count, allow_large),
         Some(Command::Bubble {
             config,
             charge,

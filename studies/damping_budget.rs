@@ -2,6 +2,6 @@
 //! equivalent 2-node damping, the energy each mechanism dissipates in % of the input, the peak
 //! bending moment amidships. `--help` lists the options.
 
-fn main() -> anyhow::Result<()> {
-    whipsim::study::study_main("damping_budget")
+fn main() -> std::process::ExitCode {
+    whipsim::exit::main(|| whipsim::study::study_main("damping_budget"))
 }

@@ -3,6 +3,6 @@
 //! case beside it and reports error figures per bubble period, in a table, `summary.json`, SVG
 //! figures and a `.rrd` overlay. `--help` lists the options; `--measured FILE` reads your own.
 
-fn main() -> anyhow::Result<()> {
-    whipsim::study::study_main("measured_comparison")
+fn main() -> std::process::ExitCode {
+    whipsim::exit::main(|| whipsim::study::study_main("measured_comparison"))
 }

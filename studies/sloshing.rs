@@ -2,6 +2,6 @@
 //! `recordings/sloshing/<run-id>/<case>/` and prints the energy and damping table.
 //! `--help` lists the options (`--record`, `--case`, `--jobs`, `--config`, …).
 
-fn main() -> anyhow::Result<()> {
-    whipsim::study::study_main("sloshing")
+fn main() -> std::process::ExitCode {
+    whipsim::exit::main(|| whipsim::study::study_main("sloshing"))
 }

@@ -6,6 +6,7 @@ use super::newmark::Newmark;
 use super::observer::{IterationEvent, Observer, RunEnd, RunStart, StepEvent};
 use super::settings::{NewmarkParameters, NewtonSettings};
 use crate::energy::{EnergyLedger, EnergySnapshot};
+use crate::finite::first_non_finite;
 use crate::system::System;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -123,6 +124,16 @@ impl Analysis {
                 message: e.to_string(),
             },
             Ok(()) => self.run_steps(steps, observer),
+        };
+        // a run is never `completed` with a non-finite number in its report
+        let end = match (&end, first_non_finite(self.ledger.snapshot())) {
+            (RunEnd::Completed { .. }, Some(bad)) => RunEnd::Failed(Box::new(StepFailure::new(
+                self.step,
+                self.integrator.time,
+                FailureReason::Model(format!("the energy ledger is non-finite: energy.{bad}")),
+                Vec::new(),
+            ))),
+            _ => end,
         };
         let wall = started.elapsed().as_secs_f64();
         let last = self.event();

@@ -181,8 +181,7 @@ pub fn study_main(name: &str) -> anyhow::Result<()> {
 pub fn run_args(args: &StudyArgs, name: &str) -> anyhow::Result<()> {
     match &args.config {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
+            let text = crate::config::read_text(path)?;
             run_file(
                 args,
                 &text,
@@ -287,14 +286,20 @@ pub(crate) fn exit_if_failed(ok: &[&CaseOutcome], errors: &[String]) {
     for e in errors {
         eprintln!("error: {e}");
     }
+    // every case that did not complete: a solver failure in one line, anything else (a
+    // non-finite summary, an interruption) by its status and message
     let failed: Vec<&CaseOutcome> = ok
         .iter()
         .copied()
-        .filter(|o| o.summary.failure.is_some())
+        .filter(|o| o.summary.failure.is_some() || o.summary.status != "completed")
         .collect();
     for o in &failed {
-        if let Some(f) = &o.summary.failure {
-            eprintln!("error: {}", f.line(&o.summary.name));
+        match &o.summary.failure {
+            Some(f) => eprintln!("error: {}", f.line(&o.summary.name)),
+            None => eprintln!(
+                "error: case {} {}: {}",
+                o.summary.name, o.summary.status, o.summary.message
+            ),
         }
     }
     if errors.is_empty() && failed.is_empty() {

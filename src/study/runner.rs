@@ -418,7 +418,7 @@ pub fn run_case(
             (0.0f64, 0.0f64),
             |(m, mx), (&v, &x)| if v > m { (v, x) } else { (m, mx) },
         );
-    let summary = CaseSummary {
+    let mut summary = CaseSummary {
         name: case.name.clone(),
         description: case.description.clone(),
         status: report.status.clone(),
@@ -452,13 +452,19 @@ pub fn run_case(
         recording_dir,
         failure: super::failure::CaseFailure::from_report(&report),
     };
-    let mut summary = summary;
     if let (Some(dir), Some(f), Some(cf)) = (&case_dir, &report.failure, summary.failure.as_mut()) {
         match super::failure::write_flight_record(&dir.path, f, &dof_names) {
             Ok(path) => cf.flight_recorder = Some(path.display().to_string()),
             Err(e) => summary
                 .notes
                 .push(format!("flight recorder not written: {e}")),
+        }
+    }
+    // a case is never `completed` with a non-finite number in its summary
+    if summary.status == "completed" {
+        if let Some(bad) = crate::finite::first_non_finite(&summary) {
+            summary.status = "failed".into();
+            summary.message = format!("failed: a non-finite value in the case summary: {bad}");
         }
     }
     if let Some(dir) = &case_dir {
@@ -499,7 +505,9 @@ pub fn run_study(
     }
     let study = file.study.name.clone();
     let run_id = if options.recording.is_some() {
-        std::fs::create_dir_all(options.root.join(&study))?;
+        let dir = options.root.join(&study);
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", dir.display()))?;
         RunDirectory::next_run_id(&options.root, &study)?
     } else {
         "unrecorded".to_string()
@@ -569,13 +577,17 @@ pub fn study_dir(options: &RunOptions, study: &str, run_id: &str) -> PathBuf {
     }
 }
 
-/// Writes `value` as pretty JSON to `path`.
+/// Writes `value` as pretty JSON to `path`; an error names the path.
 pub fn write_json(path: &Path, value: &serde_json::Value) -> std::io::Result<()> {
+    let named = |e: std::io::Error, what: &Path| {
+        std::io::Error::new(e.kind(), format!("{}: {e}", what.display()))
+    };
     if let Some(parent) = path.parent() {
-        std::fs::create_dir_all(parent)?;
+        std::fs::create_dir_all(parent).map_err(|e| named(e, parent))?;
     }
     std::fs::write(
         path,
         serde_json::to_string_pretty(value).unwrap_or_default(),
     )
+    .map_err(|e| named(e, path))
 }
