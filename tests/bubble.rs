@@ -51,6 +51,7 @@ fn test_model(
         gas_constant: 0.0,
         drag_coefficient: drag,
         boundaries,
+        sound_speed_m_s: None,
     };
     dynamics.gas_constant = dynamics.gas_constant_for_energy(0.1, gas_energy_j);
     BubbleModel {

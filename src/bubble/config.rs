@@ -36,6 +36,11 @@ pub enum BubbleModelKind {
     /// The incompressible migrating bubble of Hicks' type ([`super::dynamics`]).
     #[default]
     Hicks,
+    /// The Geers–Hunter (2002) integrated wave-effects bubble ([`super::geers_hunter`]): a
+    /// shock phase to 7 t_c, then the oscillation phase in a compressible liquid; the energy
+    /// loss per pulse emerges from acoustic radiation (`energy_retention`, `energy_retention_of`,
+    /// `calibrate` and `gas_gamma` do not apply: the charge constants fix the gas).
+    GeersHunter,
 }
 
 impl std::str::FromStr for BubbleModelKind {
@@ -43,7 +48,10 @@ impl std::str::FromStr for BubbleModelKind {
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s.trim().to_ascii_lowercase().as_str() {
             "hicks" => Ok(Self::Hicks),
-            other => Err(format!("`{other}` is not a bubble model (hicks)")),
+            "geers_hunter" | "geers-hunter" => Ok(Self::GeersHunter),
+            other => Err(format!(
+                "`{other}` is not a bubble model (hicks, geers_hunter)"
+            )),
         }
     }
 }
@@ -99,7 +107,11 @@ fn default_charge() -> String {
 fn default_true() -> bool {
     true
 }
-fn default_gamma() -> f64 {
+fn default_sound_speed() -> f64 {
+    super::geers_hunter::DEFAULT_SOUND_SPEED_M_S
+}
+
+pub(crate) fn default_gamma() -> f64 {
     1.25
 }
 fn default_drag() -> f64 {
@@ -147,6 +159,10 @@ pub struct BubbleConfig {
     /// Bubble model. Default `hicks`.
     #[serde(default)]
     pub model: BubbleModelKind,
+    /// Sound speed of the water c, m/s, for the wave effects of `model = "geers_hunter"`
+    /// (unused by `hicks`). Default 1500.
+    #[serde(default = "default_sound_speed")]
+    pub sound_speed_m_s: f64,
     /// Ratio of specific heats of the detonation products. Default 1.25.
     #[serde(default = "default_gamma")]
     pub gas_gamma: f64,
@@ -201,6 +217,7 @@ impl BubbleConfig {
             water_depth_m: None,
             free_surface_image: true,
             model: BubbleModelKind::Hicks,
+            sound_speed_m_s: default_sound_speed(),
             gas_gamma: default_gamma(),
             drag_coefficient: default_drag(),
             energy_retention: DEFAULT_ENERGY_RETENTION,
@@ -269,6 +286,7 @@ impl BubbleConfig {
             charge_from_definition(i, def)?;
         }
         let charge = self.resolve_charge()?;
+        positive("sound_speed_m_s", self.sound_speed_m_s)?;
         let gamma = self.gas_gamma;
         if !(gamma.is_finite() && gamma > 1.0 && gamma <= 5.0 / 3.0) {
             return Err(InvalidField::new(

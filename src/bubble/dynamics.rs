@@ -208,6 +208,9 @@ pub struct BubbleDynamics {
     pub drag_coefficient: f64,
     /// Plane boundaries, each with one image.
     pub boundaries: Vec<Boundary>,
+    /// Sound speed of the liquid c, m/s, for the wave effects of the Geers–Hunter oscillation
+    /// phase ([`super::geers_hunter`]); None: incompressible liquid (the Hicks model).
+    pub sound_speed_m_s: Option<f64>,
 }
 
 impl BubbleDynamics {
@@ -304,6 +307,30 @@ impl BubbleDynamics {
         }
     }
 
+    /// The generalised force on the radius that the compressibility of the liquid adds, N
+    /// (0 for an incompressible liquid): `Q = 4πρa² · a (ä_GH − ä_RP)`, the difference between
+    /// the wave-effects radial equation of the Geers–Hunter oscillation phase and the
+    /// incompressible one, both for the free-field bubble with the migration term
+    /// (see [`super::geers_hunter`] for the equation and its source). In the free field
+    /// `ṗ_a = 4πρ(a³ä + 3a²ȧ²)`, so adding `Q` turns the Rayleigh–Plesset equation of this
+    /// module into the wave-effects one exactly; the images and the migration coupling keep
+    /// their incompressible form. `Q ȧ` is the power the radiated wave takes from the bubble.
+    pub fn radiation_force(&self, a: f64, a_dot: f64, w: f64, pressure_difference_pa: f64) -> f64 {
+        let Some(c) = self.sound_speed_m_s else {
+            return 0.0;
+        };
+        let rho = self.water.density_kg_m3;
+        let zeta = a_dot / c;
+        let drive = pressure_difference_pa / rho + 0.25 * w * w;
+        // ṗ_g = −3γ P_g ȧ / a for the adiabatic gas.
+        let gas_rate = -3.0 * self.gas_gamma * self.gas_pressure_pa(a) * a_dot / a;
+        let wave = ((1.0 + zeta) * drive + a * gas_rate / (rho * c)
+            - 1.5 * (1.0 - zeta / 3.0) * a_dot * a_dot)
+            / (1.0 - zeta);
+        let incompressible = drive - 1.5 * a_dot * a_dot;
+        4.0 * PI * rho * a * a * (wave - incompressible)
+    }
+
     fn derivative(
         &self,
         y: &BubbleStateVector,
@@ -319,7 +346,9 @@ impl BubbleDynamics {
         [
             a_dot,
             w,
-            MassMatrix::quadratic(mm.d_da, a_dot, w) + 4.0 * area * pressure,
+            MassMatrix::quadratic(mm.d_da, a_dot, w)
+                + 4.0 * area * pressure
+                + self.radiation_force(a, a_dot, w, pressure),
             MassMatrix::quadratic(mm.d_dz, a_dot, w) + rho * self.water.gravity_m_s2 * volume(a)
                 - drag,
             drag * w,
@@ -351,6 +380,7 @@ mod tests {
             gas_constant: 1e5,
             drag_coefficient: 2.25,
             boundaries: vec![Boundary::free_surface(), Boundary::sea_bed(30.0)],
+            sound_speed_m_s: None,
         }
     }
 

@@ -9,6 +9,8 @@
 //! - [`integrator`]: adaptive Dormand–Prince 5(4) with dense output;
 //! - [`history`]: the history integrated once over the run, with minima, maxima, pulse losses
 //!   and venting, sampled at any time;
+//! - [`geers_hunter`]: the Geers–Hunter (2002) wave-effects bubble (shock phase, then the
+//!   oscillation phase with acoustic radiation), the second model;
 //! - [`calibration`]: the gas constant fitted to the similitude period or radius;
 //! - [`flow`]: source + dipole + images as a [`crate::flow::IncidentFlow`];
 //! - [`config`], [`setup`]: input, validation, the calibrated bubble;
@@ -34,6 +36,7 @@ pub mod dual;
 pub mod dynamics;
 pub mod error;
 pub mod flow;
+pub mod geers_hunter;
 pub mod history;
 pub mod integrator;
 pub mod probe;
@@ -50,6 +53,7 @@ pub use config::{
 pub use dynamics::{Boundary, BoundaryKind, BubbleDynamics, Water};
 pub use error::BubbleError;
 pub use flow::{BubbleFlow, BubbleKinematics, FlowOptions};
+pub use geers_hunter::{GeersHunterConstants, ShockPhase};
 pub use history::{
     BubbleHistory, BubbleModel, BubbleState, InitialState, RetentionOf, StopRule, Termination,
 };

@@ -1,11 +1,13 @@
 //! From a validated configuration to a calibrated bubble ready to integrate.
 
+use super::calibration::CalibrationTarget;
 use super::calibration::{calibrate, Calibration};
 use super::charge::Charge;
-use super::config::{BubbleConfig, HullEnvelope};
+use super::config::{BubbleConfig, BubbleModelKind, HullEnvelope};
 use super::dynamics::{Boundary, BubbleDynamics};
 use super::error::BubbleError;
 use super::flow::BubbleFlow;
+use super::geers_hunter::{geers_hunter_model, ShockPhase};
 use super::history::{BubbleHistory, BubbleModel, InitialState, StopRule};
 use super::similitude::Similitude;
 
@@ -22,8 +24,15 @@ pub struct PreparedBubble {
     pub similitude: Similitude,
     /// The calibrated model.
     pub model: BubbleModel,
-    /// How it was calibrated.
+    /// How it was calibrated (for `geers_hunter`: no calibration, `evaluations` = 0, the
+    /// achieved value is the model's own first period or first maximum radius).
     pub calibration: Calibration,
+    /// Which model.
+    pub kind: BubbleModelKind,
+    /// The shock phase (Geers–Hunter only).
+    pub shock: Option<ShockPhase>,
+    /// Settings of the configuration that the model does not use, in words.
+    pub notes: Vec<String>,
 }
 
 impl PreparedBubble {
@@ -39,6 +48,9 @@ impl PreparedBubble {
         if let Some(h) = config.water_depth_m {
             boundaries.push(Boundary::sea_bed(h));
         }
+        if config.model == BubbleModelKind::GeersHunter {
+            return Self::geers_hunter(config, charge, similitude, boundaries);
+        }
         let template = BubbleModel {
             dynamics: BubbleDynamics {
                 water: config.water,
@@ -46,6 +58,7 @@ impl PreparedBubble {
                 gas_constant: 0.0,
                 drag_coefficient: config.drag_coefficient,
                 boundaries,
+                sound_speed_m_s: None,
             },
             initial: InitialState {
                 radius_m: config.initial_radius(&charge),
@@ -67,6 +80,81 @@ impl PreparedBubble {
             similitude,
             model,
             calibration,
+            kind: BubbleModelKind::Hicks,
+            shock: None,
+            notes: Vec::new(),
+        })
+    }
+
+    fn geers_hunter(
+        config: &BubbleConfig,
+        charge: Charge,
+        similitude: Similitude,
+        boundaries: Vec<Boundary>,
+    ) -> Result<Self, BubbleError> {
+        let (model, shock) = geers_hunter_model(config, &charge, boundaries)?;
+        let target = config.calibrate;
+        let mut stop = StopRule::until(
+            model.detonation_time_s + 20.0 * similitude.period_s.max(shock.duration_s),
+        );
+        match target {
+            CalibrationTarget::Period => stop.after_minima = Some(1),
+            CalibrationTarget::Radius => stop.after_maxima = Some(1),
+        }
+        let history = BubbleHistory::integrate(&model, stop)?;
+        let (target_value, achieved_value) = match target {
+            CalibrationTarget::Period => (
+                similitude.period_s,
+                history
+                    .minima()
+                    .first()
+                    .map_or(f64::NAN, |m| m.time_s - config.detonation_time_s),
+            ),
+            CalibrationTarget::Radius => (
+                similitude.max_radius_m,
+                history.maxima().first().map_or(f64::NAN, |m| m.radius_m),
+            ),
+        };
+        let mut notes = vec![format!(
+            "geers_hunter: no calibration (the TNT charge constants K_c = {:.4e} Pa, γ = {} fix \
+             the gas); its first {} is {achieved_value:.5} against the similitude {target_value:.5}",
+            model.dynamics.gas_constant / shock.charge_radius_m.powf(3.0 * model.dynamics.gas_gamma),
+            model.dynamics.gas_gamma,
+            match target {
+                CalibrationTarget::Period => "period (s)",
+                CalibrationTarget::Radius => "maximum radius (m)",
+            }
+        )];
+        notes.push(format!(
+            "geers_hunter: energy_retention = {} (of {:?}) not applied: the per-pulse loss \
+             emerges from acoustic radiation",
+            config.energy_retention, config.energy_retention_of
+        ));
+        if config.gas_gamma != super::config::default_gamma() {
+            notes.push(format!(
+                "geers_hunter: gas_gamma = {} ignored: the charge constants give γ = {}",
+                config.gas_gamma, model.dynamics.gas_gamma
+            ));
+        }
+        let calibration = Calibration {
+            target,
+            target_value,
+            achieved_value,
+            free_field: false,
+            initial_gas_energy_j: shock.initial_gas_energy_j,
+            gas_constant: model.dynamics.gas_constant,
+            evaluations: 0,
+        };
+        Ok(Self {
+            charge,
+            mass_kg: config.mass_kg,
+            depth_m: config.depth_m,
+            similitude,
+            model,
+            calibration,
+            kind: BubbleModelKind::GeersHunter,
+            shock: Some(shock),
+            notes,
         })
     }
 
