@@ -76,7 +76,8 @@ enum Command {
         /// Charge depth below the free surface, m (required without --config).
         #[arg(long)]
         depth: Option<f64>,
-        /// Bubble model (hicks). Default: the config's, or hicks.
+        /// Bubble model: hicks, geers_hunter, or both (the two side by side). Default: the
+        /// config's, or hicks.
         #[arg(long)]
         model: Option<String>,
         /// Calibrate the gas to the similitude `period` or `radius`. Default period.
@@ -324,7 +325,8 @@ fn main() -> Result<()> {
             if let Some(depth) = depth {
                 cfg.depth_m = depth;
             }
-            if let Some(model) = model {
+            let both = model.as_deref() == Some("both");
+            if let Some(model) = model.filter(|m| m != "both") {
                 cfg.model = model.parse().map_err(anyhow::Error::msg)?;
             }
             if let Some(calibrate) = calibrate {
@@ -346,6 +348,29 @@ fn main() -> Result<()> {
             }
             if water_depth.is_some() {
                 cfg.water_depth_m = water_depth;
+            }
+            if both {
+                let mut reports = Vec::new();
+                for kind in [
+                    whipsim::bubble::BubbleModelKind::Hicks,
+                    whipsim::bubble::BubbleModelKind::GeersHunter,
+                ] {
+                    let cfg = whipsim::bubble::BubbleConfig {
+                        model: kind,
+                        ..cfg.clone()
+                    };
+                    reports.push(whipsim::bubble::bubble_report(&cfg, pulses)?);
+                }
+                if json {
+                    println!("{}", serde_json::to_string_pretty(&reports)?);
+                } else {
+                    for r in &reports {
+                        print!("{}", whipsim::bubble::render_text(r));
+                        println!();
+                    }
+                    print!("{}", whipsim::bubble::render_comparison(&reports));
+                }
+                return Ok(());
             }
             let report = whipsim::bubble::bubble_report(&cfg, pulses)?;
             if json {

@@ -17,7 +17,18 @@
 //! ```
 //!
 //! At `7 t_c` the radius and its rate hand over to the oscillation phase. The energy the shock
-//! wave carries away is the drop of `E_g + T + V P_∞` over the phase.
+//! wave carries away is the acoustic flux `∫ 4πa² (P_g − P_∞)²/(ρc) dt`.
+//!
+//! Caveat (stated, measured): Geers & Hunter close this phase differently, with a
+//! "hyperacoustic" relation between the bubble's volume acceleration and the far-field
+//! pressure profile (their abstract; the closed form `p_c (R_c/L)^(1+A) [0.8251 e^(−1.338τ) +
+//! 0.1749 e^(−0.1805τ)]`). That relation was not available here in full, so this phase uses
+//! the DAA₁ interface relation above; it hands over a ≈ 2.97 R_c and ȧ ≈ 246 m/s for every
+//! charge mass (similitude-consistent), and the resulting first period and maximum radius meet
+//! TNT similitude within 2.4 % (tests/bubble_geers_hunter.rs). The gas pressure at 7 t_c is
+//! 0.014 K_c against 0.0495 of the closed-form profile at the charge surface, and the energy
+//! handed over is not the gas energy less the radiated flux (see [`ShockPhase::end_energy_j`]):
+//! the shock phase is the least certain part of this model.
 //!
 //! **Oscillation phase**, `t > 7 t_c`. The radial equation with the wave effects (the
 //! Keller–Herring form to which the Geers–Hunter DAA radial equation of the oscillation phase
@@ -128,9 +139,13 @@ pub struct ShockPhase {
     pub end_gas_pressure_ratio: f64,
     /// Gas internal energy of the charge K_c V_c/(γ−1), J.
     pub initial_gas_energy_j: f64,
-    /// Energy `E_g + T + V P_∞` at the end of the phase (T = 2πρa³ȧ²), J.
+    /// Energy `E_g + T + V P_∞` at the end of the phase with the incompressible measure
+    /// T = 2πρa³ȧ² that the oscillation phase starts from, J. It exceeds `E_g(R_c) + V_c P_∞ −
+    /// radiated_j` by about 40 % (TNT, measured: 2.35 against 1.65 MJ/kg): the interface
+    /// relation is that of a sphere of fixed radius, while the radius triples over the phase
+    /// (see the module docs).
     pub end_energy_j: f64,
-    /// Energy radiated by the shock wave, J (the drop over the phase, `V_c P_∞` included).
+    /// Acoustic energy radiated by the shock wave, `∫ 4πa² (P_g − P_∞)²/(ρc) dt`, J.
     pub radiated_j: f64,
 }
 
@@ -148,11 +163,16 @@ impl ShockSystem {
     }
 }
 
-impl OdeSystem<2> for ShockSystem {
-    // y = [a, ∫(P_g − P_∞) dt]
-    fn rhs(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
+impl OdeSystem<3> for ShockSystem {
+    // y = [a, ∫(P_g − P_∞) dt, radiated energy]; the radiated power is the resistive part of
+    // the interface relation, 4πa² (P_g − P_∞)²/(ρc) (the acoustic energy flux of the wave).
+    fn rhs(&self, _t: f64, y: &[f64; 3]) -> [f64; 3] {
         let p = self.excess(y[0]);
-        [p / (self.rho * self.c) + y[1] / (self.rho * y[0]), p]
+        [
+            p / (self.rho * self.c) + y[1] / (self.rho * y[0]),
+            p,
+            4.0 * PI * y[0] * y[0] * p * p / (self.rho * self.c),
+        ]
     }
 }
 
@@ -179,19 +199,22 @@ pub fn shock_phase(
     let impulse_scale = constants.gas_pressure_constant_pa * t_c;
     let tolerances = Tolerances {
         relative: 1e-11,
-        absolute: [1e-11 * r_c, 1e-11 * impulse_scale],
+        absolute: [
+            1e-11 * r_c,
+            1e-11 * impulse_scale,
+            1e-11 * constants.gas_pressure_constant_pa * volume(r_c),
+        ],
         max_step: t_c / 20.0,
         max_steps: 1_000_000,
     };
-    let mut solver = DormandPrince::new(&system, 0.0, [r_c, 0.0], tolerances)?;
+    let mut solver = DormandPrince::new(&system, 0.0, [r_c, 0.0, 0.0], tolerances)?;
     while solver.time() < duration {
         solver.step(&system, duration)?;
     }
-    let [a, impulse] = solver.state();
-    let a_dot = system.rhs(duration, &[a, impulse])[0];
+    let [a, impulse, radiated] = solver.state();
+    let a_dot = system.rhs(duration, &[a, impulse, radiated])[0];
     let gas_energy =
         |radius: f64| (system.excess(radius) + p_inf_pa) * volume(radius) / (gamma - 1.0);
-    let initial = gas_energy(r_c) + volume(r_c) * p_inf_pa;
     let end = gas_energy(a) + volume(a) * p_inf_pa + 2.0 * PI * rho * a.powi(3) * a_dot * a_dot;
     Ok(ShockPhase {
         charge_radius_m: r_c,
@@ -202,7 +225,7 @@ pub fn shock_phase(
         end_gas_pressure_ratio: (r_c / a).powf(3.0 * gamma),
         initial_gas_energy_j: gas_energy(r_c),
         end_energy_j: end,
-        radiated_j: initial - end,
+        radiated_j: radiated,
     })
 }
 

@@ -58,6 +58,6 @@ pub use history::{
     BubbleHistory, BubbleModel, BubbleState, InitialState, RetentionOf, StopRule, Termination,
 };
 pub use probe::BubbleProbe;
-pub use report::{bubble_report, render_text, BubbleReport};
+pub use report::{bubble_report, render_comparison, render_text, BubbleReport};
 pub use setup::PreparedBubble;
 pub use similitude::{Similitude, SimilitudeConstants};

@@ -2,8 +2,9 @@
 //! serialisable report and as a readable table.
 
 use super::calibration::{Calibration, CalibrationTarget};
-use super::config::BubbleConfig;
+use super::config::{BubbleConfig, BubbleModelKind};
 use super::error::BubbleError;
+use super::geers_hunter::{radiated_per_pulse_j, ShockPhase};
 use super::history::{RetentionOf, StopRule, Termination};
 use super::setup::PreparedBubble;
 
@@ -57,7 +58,9 @@ pub struct BubbleReport {
     pub migration_per_pulse_m: Vec<f64>,
     /// Duration of each pulse (between successive minima, the first from detonation), s.
     pub periods_s: Vec<f64>,
-    /// Energy radiated at each minimum, J.
+    /// Energy radiated at each minimum, J: imposed by the retention factor (Hicks), or, for
+    /// Geers–Hunter, the drop of `T + V P_∞ + E_g` less the drag work from the maximum before
+    /// the minimum to the maximum after it (emerging from the wave terms).
     pub energy_radiated_per_pulse_j: Vec<f64>,
     /// Where the bubble vented, if it did.
     pub vented: Option<VentReport>,
@@ -77,6 +80,12 @@ pub struct BubbleReport {
     pub energy_retention_of: RetentionOf,
     /// Water depth used, m (none: deep water).
     pub water_depth_m: Option<f64>,
+    /// Which bubble model.
+    pub model: BubbleModelKind,
+    /// The shock phase (Geers–Hunter only).
+    pub shock: Option<ShockPhase>,
+    /// Settings the model does not use, and how it was set up, in words.
+    pub notes: Vec<String>,
 }
 
 /// Runs the bubble calculator: calibrates the model of `config` and integrates it through
@@ -84,10 +93,12 @@ pub struct BubbleReport {
 pub fn bubble_report(config: &BubbleConfig, pulses: usize) -> Result<BubbleReport, BubbleError> {
     let prepared = PreparedBubble::new(config, None)?;
     let t0 = config.detonation_time_s;
+    let wave_effects = prepared.kind == BubbleModelKind::GeersHunter;
+    // Geers–Hunter: on to the maximum after the last minimum, where its radiated energy is known.
     let stop = StopRule {
         end_time_s: t0 + 20.0 * prepared.similitude.period_s * (pulses.max(1) as f64),
-        after_minima: Some(pulses.max(1)),
-        after_maxima: None,
+        after_minima: (!wave_effects).then_some(pulses.max(1)),
+        after_maxima: wave_effects.then_some(pulses.max(1) + 1),
     };
     let history = prepared.integrate(stop)?;
     let extremum = |t: f64, radius_m: f64, depth_m: f64| ExtremumReport {
@@ -139,20 +150,27 @@ pub fn bubble_report(config: &BubbleConfig, pulses: usize) -> Result<BubbleRepor
         minima,
         migration_per_pulse_m: migration,
         periods_s: periods,
-        energy_radiated_per_pulse_j: history
-            .minima()
-            .iter()
-            .map(|m| m.energy_removed_j)
-            .collect(),
+        energy_radiated_per_pulse_j: if wave_effects {
+            radiated_per_pulse_j(&history)
+        } else {
+            history
+                .minima()
+                .iter()
+                .map(|m| m.energy_removed_j)
+                .collect()
+        },
         vented,
         stopped: history.termination().message(),
         calibration: prepared.calibration,
         bubble_energy_j_per_kg: prepared.calibration.initial_gas_energy_j / config.mass_kg,
-        gas_gamma: config.gas_gamma,
+        gas_gamma: prepared.model.dynamics.gas_gamma,
         drag_coefficient: config.drag_coefficient,
-        energy_retention: config.energy_retention,
+        energy_retention: prepared.model.energy_retention,
         energy_retention_of: config.energy_retention_of,
         water_depth_m: config.water_depth_m,
+        model: prepared.kind,
+        shock: prepared.shock,
+        notes: prepared.notes.clone(),
     })
 }
 
@@ -179,37 +197,63 @@ pub fn render_text(report: &BubbleReport) -> String {
         "Similitude:  first period {:.4} s, maximum radius {:.3} m",
         report.similitude.period_s, report.similitude.max_radius_m
     );
-    let _ = writeln!(
-        s,
-        "Model:       incompressible migrating bubble (Hicks), gas γ = {}, drag C_D = {}, \
-         {:.0} % of the {} energy kept per pulse",
-        report.gas_gamma,
-        report.drag_coefficient,
-        100.0 * report.energy_retention,
-        match report.energy_retention_of {
-            RetentionOf::Total => "total",
-            RetentionOf::Gas => "gas",
-        }
-    );
-    let _ = writeln!(
-        s,
-        "Calibrated:  to the {target}{} ({} model runs); bubble energy {:.3} MJ/kg",
-        if report.calibration.free_field {
-            " in the free field (here the bubble does not complete its first pulse)"
-        } else {
-            ""
-        },
-        report.calibration.evaluations,
-        report.bubble_energy_j_per_kg / 1e6
-    );
+    if let Some(shock) = report.shock {
+        let _ = writeln!(
+            s,
+            "Model:       Geers–Hunter wave-effects bubble, gas γ = {}, drag C_D = {}, losses \
+             by acoustic radiation (no retention factor)",
+            report.gas_gamma, report.drag_coefficient
+        );
+        let _ = writeln!(
+            s,
+            "Shock phase: to 7 t_c = {:.4e} s (t_c = {:.4e} s, R_c = {:.4} m): radius {:.4} m, \
+             rate {:.1} m/s; shock energy {:.3} MJ/kg of the gas's {:.3} MJ/kg",
+            shock.duration_s,
+            shock.decay_time_s,
+            shock.charge_radius_m,
+            shock.end_radius_m,
+            shock.end_radius_rate_m_s,
+            shock.radiated_j / report.mass_kg / 1e6,
+            shock.initial_gas_energy_j / report.mass_kg / 1e6
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "Model:       incompressible migrating bubble (Hicks), gas γ = {}, drag C_D = {}, \
+             {:.0} % of the {} energy kept per pulse",
+            report.gas_gamma,
+            report.drag_coefficient,
+            100.0 * report.energy_retention,
+            match report.energy_retention_of {
+                RetentionOf::Total => "total",
+                RetentionOf::Gas => "gas",
+            }
+        );
+    }
+    for note in &report.notes {
+        let _ = writeln!(s, "Note:        {note}");
+    }
+    if report.calibration.evaluations > 0 {
+        let _ = writeln!(
+            s,
+            "Calibrated:  to the {target}{} ({} model runs); bubble energy {:.3} MJ/kg",
+            if report.calibration.free_field {
+                " in the free field (here the bubble does not complete its first pulse)"
+            } else {
+                ""
+            },
+            report.calibration.evaluations,
+            report.bubble_energy_j_per_kg / 1e6
+        );
+    }
     let _ = writeln!(s);
     let _ = writeln!(
         s,
-        "pulse |  max t (s)  max a (m)  depth (m) |  min t (s)  min a (m)  depth (m) | period (s)  rise (m)"
+        "pulse |  max t (s)  max a (m)  depth (m) |  min t (s)  min a (m)  depth (m) | period (s)  rise (m)  radiated (MJ)"
     );
     let _ = writeln!(
         s,
-        "------+-----------------------------------+-----------------------------------+--------------------"
+        "------+-----------------------------------+-----------------------------------+-----------------------------------"
     );
     let rows = report.maxima.len().max(report.minima.len());
     let cell = |e: Option<&ExtremumReport>| {
@@ -219,7 +263,13 @@ pub fn render_text(report: &BubbleReport) -> String {
     };
     for i in 0..rows {
         let tail = match (report.periods_s.get(i), report.migration_per_pulse_m.get(i)) {
-            (Some(p), Some(r)) => format!("{p:>10.4} {r:>9.3}"),
+            (Some(p), Some(r)) => format!(
+                "{p:>10.4} {r:>9.3} {}",
+                report
+                    .energy_radiated_per_pulse_j
+                    .get(i)
+                    .map_or(format!("{:>14}", "—"), |e| format!("{:>14.4}", e / 1e6))
+            ),
             _ => String::new(),
         };
         let _ = writeln!(
@@ -240,5 +290,61 @@ pub fn render_text(report: &BubbleReport) -> String {
         );
     }
     let _ = writeln!(s, "History: {}.", report.stopped);
+    s
+}
+
+/// Two or more reports of the same charge (one per model) side by side: per pulse the
+/// period, the maximum radius and the energy radiated, and the period ratios.
+pub fn render_comparison(reports: &[BubbleReport]) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let Some(first) = reports.first() else {
+        return s;
+    };
+    let _ = writeln!(
+        s,
+        "Bubble models compared: {} kg {} at {} m depth; similitude first period {:.4} s, \
+         maximum radius {:.3} m",
+        first.mass_kg,
+        first.charge,
+        first.depth_m,
+        first.similitude.period_s,
+        first.similitude.max_radius_m
+    );
+    let name = |r: &BubbleReport| match r.model {
+        BubbleModelKind::Hicks => format!("hicks (η = {})", r.energy_retention),
+        BubbleModelKind::GeersHunter => "geers_hunter".to_string(),
+    };
+    let mut header = String::from("pulse");
+    for r in reports {
+        let _ = write!(header, " | {:^42}", name(r));
+    }
+    let _ = writeln!(s, "{header}");
+    let mut sub = String::from("     ");
+    for _ in reports {
+        sub.push_str(" | period (s)  max a (m)  radiated (MJ)  T/T1 ");
+    }
+    let _ = writeln!(s, "{sub}");
+    let rows = reports.iter().map(|r| r.periods_s.len()).max().unwrap_or(0);
+    for i in 0..rows {
+        let mut line = format!("{:>5}", i + 1);
+        for r in reports {
+            let period = r.periods_s.get(i);
+            let radius = r.maxima.get(i).map(|m| m.radius_m);
+            let radiated = r.energy_radiated_per_pulse_j.get(i);
+            let ratio = match (period, r.periods_s.first()) {
+                (Some(p), Some(p1)) => format!("{:>6.3}", p / p1),
+                _ => format!("{:>6}", "—"),
+            };
+            let _ = write!(
+                line,
+                " | {} {} {} {ratio}",
+                period.map_or(format!("{:>10}", "—"), |p| format!("{p:>10.4}")),
+                radius.map_or(format!("{:>10}", "—"), |a| format!("{a:>10.3}")),
+                radiated.map_or(format!("{:>14}", "—"), |e| format!("{:>14.4}", e / 1e6)),
+            );
+        }
+        let _ = writeln!(s, "{line}");
+    }
     s
 }
