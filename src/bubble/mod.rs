@@ -39,7 +39,6 @@ pub mod flow;
 pub mod geers_hunter;
 pub mod history;
 pub mod integrator;
-pub mod probe;
 pub mod report;
 pub mod setup;
 pub mod shock;
@@ -57,7 +56,6 @@ pub use geers_hunter::{GeersHunterConstants, ShockPhase};
 pub use history::{
     BubbleHistory, BubbleModel, BubbleState, InitialState, RetentionOf, StopRule, Termination,
 };
-pub use probe::BubbleProbe;
 pub use report::{bubble_report, render_comparison, render_text, BubbleReport};
 pub use setup::PreparedBubble;
 pub use similitude::{Similitude, SimilitudeConstants};
