@@ -12,6 +12,9 @@
 //! energy_retention = 0.4  # fraction η of the bubble's energy kept at each minimum (collapse)
 //! energy_retention_of = "total"  # η of the total energy T + V P_∞ + E_g (images included),
 //!                         # taken from the gas; or "gas": the gas energy alone × η
+//! model = "hicks"         # or "geers_hunter": the wave-effects bubble (TNT only), which
+//!                         # ignores energy_retention*, calibrate and gas_gamma (notes say so)
+//! sound_speed_m_s = 1500.0  # water sound speed for geers_hunter
 //! ```
 //!
 //! With `"total"` the total energy after each minimum is η × the total before. The loss is
