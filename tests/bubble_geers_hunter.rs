@@ -157,3 +157,19 @@ fn other_charges_are_refused_by_name() {
     let e = PreparedBubble::new(&config, None).unwrap_err().to_string();
     assert!(e.contains("charge") && e.contains("TNT only"), "{e}");
 }
+
+#[test]
+fn the_calculator_reports_both_models_side_by_side() {
+    let mut config = gh(100.0, 50.0);
+    let g = whipsim::bubble::bubble_report(&config, 3).unwrap();
+    config.model = BubbleModelKind::Hicks;
+    let h = whipsim::bubble::bubble_report(&config, 3).unwrap();
+    assert_eq!(g.periods_s.len(), 3);
+    assert_eq!(g.energy_radiated_per_pulse_j.len(), 3);
+    assert!(g.shock.is_some() && h.shock.is_none());
+    assert!(g.notes.iter().any(|n| n.contains("not applied")));
+    let table = whipsim::bubble::render_comparison(&[h.clone(), g.clone()]);
+    assert!(table.contains("geers_hunter") && table.contains("hicks"));
+    // the Hicks first period is calibrated to similitude, G–H's within 3 % of it
+    assert!((g.periods_s[0] / h.periods_s[0] - 1.0).abs() < 0.03);
+}

@@ -421,4 +421,28 @@ mod tests {
         let expected = rho * 9.81 * volume(a) - drag;
         assert!((f[VERTICAL_MOMENTUM] - expected).abs() < 1e-9 * expected.abs());
     }
+
+    #[test]
+    fn wave_effects_give_the_keller_herring_radial_equation_in_the_free_field() {
+        // (1 − ζ) a ä + (3/2)(1 − ζ/3) ȧ² = (1 + ζ)(P_g − P_∞ + ρw²/4)/ρ + a Ṗ_g/(ρc)
+        let mut d = dynamics();
+        d.boundaries.clear();
+        d.gas_constant = 3e6;
+        let c = 1500.0;
+        d.sound_speed_m_s = Some(c);
+        let rho = d.water.density_kg_m3;
+        for (a, a_dot, w) in [(1.3, -40.0, 2.5), (0.4, 120.0, -1.0), (2.0, 0.0, 0.0)] {
+            let z = -12.0;
+            let y = d.state_from_velocities(a, z, a_dot, w, 0.0);
+            let (a_dd, _) = d.accelerations(&y);
+            let zeta = a_dot / c;
+            let pg = d.gas_pressure_pa(a);
+            let pg_dot = -3.0 * d.gas_gamma * pg * a_dot / a;
+            let lhs = (1.0 - zeta) * a * a_dd + 1.5 * (1.0 - zeta / 3.0) * a_dot * a_dot;
+            let rhs = (1.0 + zeta)
+                * ((pg - d.water.hydrostatic_pressure_pa(z)) / rho + 0.25 * w * w)
+                + a * pg_dot / (rho * c);
+            assert!((lhs - rhs).abs() < 1e-9 * rhs.abs().max(1.0), "{lhs} {rhs}");
+        }
+    }
 }
