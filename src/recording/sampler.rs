@@ -34,9 +34,9 @@ impl From<&IterationEvent<'_>> for IterationRecord {
             time: e.time,
             iteration: e.iteration,
             global_iteration: e.global_iteration,
-            residual_norm_inf: e.residual_norm,
+            residual_norm_inf: e.residual_norm_inf,
             relative_residual: e.relative_residual,
-            increment_norm_inf: e.increment_norm,
+            increment_norm_inf: e.increment_norm_inf,
             tangent_rebuilt: e.tangent_rebuilt,
         }
     }

@@ -93,11 +93,6 @@ pub fn budget_run(
         println!("{}", table(&refs));
         println!("summary: {}", dir.join("summary.json").display());
     }
-    for e in &errors {
-        eprintln!("error: {e}");
-    }
-    if !errors.is_empty() {
-        anyhow::bail!("{} case(s) failed to run", errors.len());
-    }
+    super::cli::exit_if_failed(&refs, &errors);
     Ok(())
 }

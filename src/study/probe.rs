@@ -49,9 +49,11 @@ pub struct Histories {
     pub modal: Vec<Vec<f64>>,
     /// Names of the modal coordinates.
     pub modal_names: Vec<String>,
-    /// Vertical bending moment at the midship station, N·m.
+    /// Where "midship" is: x = L/2 from the first station, m.
+    pub midship_x_m: f64,
+    /// Vertical bending moment at x = L/2 (linear between the two stations around it), N·m.
     pub midship_vertical_moment_nm: Vec<f64>,
-    /// Lateral bending moment at the midship station, N·m.
+    /// Lateral bending moment at x = L/2 (linear between the two stations around it), N·m.
     pub midship_lateral_moment_nm: Vec<f64>,
     /// Station positions, m.
     pub station_x_m: Vec<f64>,
@@ -88,7 +90,8 @@ enum Source {
 /// section loads (computed once per step by the recorder), state, bubble and energy channels
 /// at every step. Share [`StudyProbe::histories`] before handing the probe to the recorder.
 pub struct StudyProbe {
-    midship: usize,
+    /// The stations around x = L/2 and the weight of the second: M = (1 − w) M_a + w M_b.
+    midship: (usize, usize, f64),
     nodes: usize,
     stations: usize,
     sources: Vec<Source>,
@@ -101,7 +104,7 @@ impl StudyProbe {
     /// coordinates, in order) and the vertical velocity at `velocity_nodes`.
     pub fn new(hull: &Hull, modal_names: Vec<String>, velocity_nodes: Vec<usize>) -> Self {
         let n = hull.node_count();
-        let histories = Histories {
+        let mut histories = Histories {
             modal: vec![Vec::new(); modal_names.len()],
             modal_names,
             station_x_m: hull.node_x(),
@@ -119,8 +122,10 @@ impl StudyProbe {
             velocity_nodes,
             ..Default::default()
         };
+        let midship = midship_interpolation(&hull.node_x());
+        histories.midship_x_m = hull.node_x()[0] + 0.5 * hull.length();
         Self {
-            midship: hull.midship_node(),
+            midship,
             nodes: n,
             stations: 0,
             sources: Vec::new(),
@@ -213,11 +218,14 @@ impl Sink for StudyProbe {
             Source::Sections => {
                 let s = self.stations;
                 let load = |q: usize, i: usize| at(q * s + i);
-                if self.midship < s {
-                    h.midship_vertical_moment_nm
-                        .push(load(VERTICAL_MOMENT, self.midship));
-                    h.midship_lateral_moment_nm
-                        .push(load(LATERAL_MOMENT, self.midship));
+                let (a, b, w) = self.midship;
+                if b < s {
+                    h.midship_vertical_moment_nm.push(
+                        (1.0 - w) * load(VERTICAL_MOMENT, a) + w * load(VERTICAL_MOMENT, b),
+                    );
+                    h.midship_lateral_moment_nm.push(
+                        (1.0 - w) * load(LATERAL_MOMENT, a) + w * load(LATERAL_MOMENT, b),
+                    );
                 }
                 for i in 0..s.min(h.vertical_moment_envelope_nm.len()) {
                     h.vertical_moment_envelope_nm[i] =
@@ -271,5 +279,44 @@ impl Sink for StudyProbe {
             }
         }
         Ok(())
+    }
+}
+
+/// The stations `(a, b)` around x = L/2 of stations at `x` (ascending) and the weight `w` of
+/// `b` in a linear interpolation.
+fn midship_interpolation(x: &[f64]) -> (usize, usize, f64) {
+    let (Some(first), Some(last)) = (x.first(), x.last()) else {
+        return (0, 0, 0.0);
+    };
+    let mid = 0.5 * (first + last);
+    for i in 1..x.len() {
+        if x[i] >= mid {
+            let span = x[i] - x[i - 1];
+            let w = if span > 0.0 {
+                (mid - x[i - 1]) / span
+            } else {
+                0.0
+            };
+            return (i - 1, i, w.clamp(0.0, 1.0));
+        }
+    }
+    (x.len() - 1, x.len() - 1, 0.0)
+}
+
+#[cfg(test)]
+mod midship_tests {
+    use super::midship_interpolation;
+
+    #[test]
+    fn midship_is_interpolated_at_half_length() {
+        // 0, 10, 30, 40: L/2 = 20 lies halfway between 10 and 30
+        assert_eq!(midship_interpolation(&[0.0, 10.0, 30.0, 40.0]), (1, 2, 0.5));
+        // on a station: its own value
+        let (a, b, w) = midship_interpolation(&[0.0, 10.0, 20.0]);
+        assert_eq!((1.0 - w) * [0.0, 1.0, 2.0][a] + w * [0.0, 1.0, 2.0][b], 1.0);
+        // offset hull: 5 … 65, mid 35 between 33.16 and 36.5
+        let (a, b, w) = midship_interpolation(&[5.0, 33.16, 36.5, 65.0]);
+        assert_eq!((a, b), (1, 2));
+        assert!((33.16 + w * (36.5 - 33.16) - 35.0).abs() < 1e-12);
     }
 }
