@@ -208,6 +208,9 @@ pub struct BubbleDynamics {
     pub drag_coefficient: f64,
     /// Plane boundaries, each with one image.
     pub boundaries: Vec<Boundary>,
+    /// Sound speed of the liquid c, m/s, for the wave effects of the Geers–Hunter oscillation
+    /// phase ([`super::geers_hunter`]); None: incompressible liquid (the Hicks model).
+    pub sound_speed_m_s: Option<f64>,
 }
 
 impl BubbleDynamics {
@@ -304,6 +307,30 @@ impl BubbleDynamics {
         }
     }
 
+    /// The generalised force on the radius that the compressibility of the liquid adds, N
+    /// (0 for an incompressible liquid): `Q = 4πρa² · a (ä_GH − ä_RP)`, the difference between
+    /// the wave-effects radial equation of the Geers–Hunter oscillation phase and the
+    /// incompressible one, both for the free-field bubble with the migration term
+    /// (see [`super::geers_hunter`] for the equation and its source). In the free field
+    /// `ṗ_a = 4πρ(a³ä + 3a²ȧ²)`, so adding `Q` turns the Rayleigh–Plesset equation of this
+    /// module into the wave-effects one exactly; the images and the migration coupling keep
+    /// their incompressible form. `Q ȧ` is the power the radiated wave takes from the bubble.
+    pub fn radiation_force(&self, a: f64, a_dot: f64, w: f64, pressure_difference_pa: f64) -> f64 {
+        let Some(c) = self.sound_speed_m_s else {
+            return 0.0;
+        };
+        let rho = self.water.density_kg_m3;
+        let zeta = a_dot / c;
+        let drive = pressure_difference_pa / rho + 0.25 * w * w;
+        // ṗ_g = −3γ P_g ȧ / a for the adiabatic gas.
+        let gas_rate = -3.0 * self.gas_gamma * self.gas_pressure_pa(a) * a_dot / a;
+        let wave = ((1.0 + zeta) * drive + a * gas_rate / (rho * c)
+            - 1.5 * (1.0 - zeta / 3.0) * a_dot * a_dot)
+            / (1.0 - zeta);
+        let incompressible = drive - 1.5 * a_dot * a_dot;
+        4.0 * PI * rho * a * a * (wave - incompressible)
+    }
+
     fn derivative(
         &self,
         y: &BubbleStateVector,
@@ -319,7 +346,9 @@ impl BubbleDynamics {
         [
             a_dot,
             w,
-            MassMatrix::quadratic(mm.d_da, a_dot, w) + 4.0 * area * pressure,
+            MassMatrix::quadratic(mm.d_da, a_dot, w)
+                + 4.0 * area * pressure
+                + self.radiation_force(a, a_dot, w, pressure),
             MassMatrix::quadratic(mm.d_dz, a_dot, w) + rho * self.water.gravity_m_s2 * volume(a)
                 - drag,
             drag * w,
@@ -351,6 +380,7 @@ mod tests {
             gas_constant: 1e5,
             drag_coefficient: 2.25,
             boundaries: vec![Boundary::free_surface(), Boundary::sea_bed(30.0)],
+            sound_speed_m_s: None,
         }
     }
 
@@ -390,5 +420,29 @@ mod tests {
         let drag = 0.5 * rho * 2.25 * PI * a * a * w * w;
         let expected = rho * 9.81 * volume(a) - drag;
         assert!((f[VERTICAL_MOMENTUM] - expected).abs() < 1e-9 * expected.abs());
+    }
+
+    #[test]
+    fn wave_effects_give_the_keller_herring_radial_equation_in_the_free_field() {
+        // (1 − ζ) a ä + (3/2)(1 − ζ/3) ȧ² = (1 + ζ)(P_g − P_∞ + ρw²/4)/ρ + a Ṗ_g/(ρc)
+        let mut d = dynamics();
+        d.boundaries.clear();
+        d.gas_constant = 3e6;
+        let c = 1500.0;
+        d.sound_speed_m_s = Some(c);
+        let rho = d.water.density_kg_m3;
+        for (a, a_dot, w) in [(1.3, -40.0, 2.5), (0.4, 120.0, -1.0), (2.0, 0.0, 0.0)] {
+            let z = -12.0;
+            let y = d.state_from_velocities(a, z, a_dot, w, 0.0);
+            let (a_dd, _) = d.accelerations(&y);
+            let zeta = a_dot / c;
+            let pg = d.gas_pressure_pa(a);
+            let pg_dot = -3.0 * d.gas_gamma * pg * a_dot / a;
+            let lhs = (1.0 - zeta) * a * a_dd + 1.5 * (1.0 - zeta / 3.0) * a_dot * a_dot;
+            let rhs = (1.0 + zeta)
+                * ((pg - d.water.hydrostatic_pressure_pa(z)) / rho + 0.25 * w * w)
+                + a * pg_dot / (rho * c);
+            assert!((lhs - rhs).abs() < 1e-9 * rhs.abs().max(1.0), "{lhs} {rhs}");
+        }
     }
 }
