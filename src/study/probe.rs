@@ -220,12 +220,10 @@ impl Sink for StudyProbe {
                 let load = |q: usize, i: usize| at(q * s + i);
                 let (a, b, w) = self.midship;
                 if b < s {
-                    h.midship_vertical_moment_nm.push(
-                        (1.0 - w) * load(VERTICAL_MOMENT, a) + w * load(VERTICAL_MOMENT, b),
-                    );
-                    h.midship_lateral_moment_nm.push(
-                        (1.0 - w) * load(LATERAL_MOMENT, a) + w * load(LATERAL_MOMENT, b),
-                    );
+                    h.midship_vertical_moment_nm
+                        .push((1.0 - w) * load(VERTICAL_MOMENT, a) + w * load(VERTICAL_MOMENT, b));
+                    h.midship_lateral_moment_nm
+                        .push((1.0 - w) * load(LATERAL_MOMENT, a) + w * load(LATERAL_MOMENT, b));
                 }
                 for i in 0..s.min(h.vertical_moment_envelope_nm.len()) {
                     h.vertical_moment_envelope_nm[i] =
