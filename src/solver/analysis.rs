@@ -127,12 +127,9 @@ impl Analysis {
         };
         // a run is never `completed` with a non-finite number in its report
         let end = match (&end, first_non_finite(self.ledger.snapshot())) {
-            (RunEnd::Completed { .. }, Some(bad)) => RunEnd::Failed(Box::new(StepFailure::new(
-                self.step,
-                self.integrator.time,
-                FailureReason::Model(format!("the energy ledger is non-finite: energy.{bad}")),
-                Vec::new(),
-            ))),
+            (RunEnd::Completed { .. }, Some(bad)) => {
+                self.energy_failure(self.step, format!("energy.{bad}"), Vec::new())
+            }
             _ => end,
         };
         let wall = started.elapsed().as_secs_f64();
