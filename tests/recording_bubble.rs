@@ -43,6 +43,7 @@ fn record_bubble_case(root: &Path) -> PathBuf {
         progress: false,
         plots: false,
         only: Vec::new(),
+        ..RunOptions::default()
     };
     let stop = Arc::new(AtomicBool::new(false));
     let outcome = run_case(

@@ -47,6 +47,7 @@ fn record(root: &Path) -> (PathBuf, f64) {
         progress: false,
         plots: false,
         only: Vec::new(),
+        ..RunOptions::default()
     };
     let outcome = run_case(
         "bubble_pulse",

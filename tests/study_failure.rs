@@ -51,6 +51,7 @@ fn a_failing_case_is_told_in_one_line_with_its_flight_record() {
         progress: false,
         plots: false,
         only: Vec::new(),
+        ..RunOptions::default()
     };
     let (_, outcomes) =
         run_study(&file, &options, Arc::new(AtomicBool::new(false))).expect("the study runs");

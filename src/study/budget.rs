@@ -4,6 +4,7 @@ use super::cli::{table, table_json, StudyArgs};
 use super::config::StudyFile;
 use super::driver::{Embedded, RecordChoice};
 use super::runner::{run_study, study_dir, write_json, CaseOutcome, RunOptions};
+use crate::preflight::SizeLimit;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
@@ -38,6 +39,7 @@ pub fn budget_run(
         recording: run.recording(RecordChoice::Summary)?,
         root: run.out.clone(),
         plots: !run.no_plots,
+        size_limit: SizeLimit::new(run.allow_large),
         only: Vec::new(),
         ..RunOptions::default()
     };

@@ -5,6 +5,7 @@ use super::config::StudyFile;
 use super::driver::{run_file, RecordChoice, RunArgs};
 use super::embedded::EMBEDDED;
 use super::runner::{run_study, study_dir, write_json, CaseOutcome, RunOptions};
+use crate::preflight::SizeLimit;
 use clap::Parser;
 use std::collections::BTreeSet;
 use std::path::PathBuf;
@@ -205,6 +206,7 @@ pub fn run_study_file(args: &StudyArgs, file: &StudyFile) -> anyhow::Result<()> 
         recording: run.recording(RecordChoice::Steps)?,
         root: run.out.clone(),
         plots: !run.no_plots,
+        size_limit: SizeLimit::new(run.allow_large),
         only: run.cases.clone(),
         ..RunOptions::default()
     };

@@ -86,6 +86,7 @@ pub fn comparison_run(
         recording: args.run.recording(RecordChoice::Steps)?,
         root: args.run.out.clone(),
         progress: true,
+        size_limit: crate::preflight::SizeLimit::new(args.run.allow_large),
         ..RunOptions::default()
     };
     let run_id = if options.recording.is_some() {

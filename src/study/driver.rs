@@ -61,6 +61,10 @@ pub struct RunArgs {
     /// and stream to it live.
     #[arg(long)]
     pub spawn: bool,
+    /// Accept a model past the default size limit (2 GB, 2 min of set-up, 2 h in all, by the
+    /// cost estimate printed before a large run), up to the hard limit (16 GB, 7 days).
+    #[arg(long)]
+    pub allow_large: bool,
 }
 
 impl RunArgs {

@@ -9,6 +9,7 @@ use crate::force::EnergyRole;
 use crate::identification::{identify_damping, DecaySettings};
 use crate::modal::ModeKind;
 use crate::modal_energy::{ModalEnergyLedger, ModalEnergySplit};
+use crate::preflight::SizeLimit;
 use crate::recording::{
     ModalCoordinate, ProgressObserver, Recorder, RecordingContext, RecordingSettings, RunDirectory,
 };
@@ -34,6 +35,9 @@ pub struct RunOptions {
     pub plots: bool,
     /// Run only the cases with these names (empty: all).
     pub only: Vec<String>,
+    /// The largest model accepted (by its cost estimate). Default [`SizeLimit::DEFAULT`];
+    /// `--allow-large` raises it.
+    pub size_limit: SizeLimit,
 }
 
 impl Default for RunOptions {
@@ -45,6 +49,7 @@ impl Default for RunOptions {
             progress: true,
             plots: true,
             only: Vec::new(),
+            size_limit: SizeLimit::DEFAULT,
         }
     }
 }
@@ -248,7 +253,7 @@ pub fn run_case(
         .map_or(0.0, |e| e.hull_axis_depth_m);
     let resolved = config.to_toml();
     let steps = config.solver.steps();
-    let scenario = Scenario::build(config)
+    let scenario = Scenario::build_with(config, options.size_limit)
         .map_err(|e: SetupError| case.locate_setup_error(e))
         .map_err(|e: SetupError| anyhow::anyhow!("case `{}`: {e}", case.name))?;
     let hull = scenario.hull.clone();

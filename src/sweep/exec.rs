@@ -78,6 +78,7 @@ pub fn run_point(
         progress: false,
         plots: false,
         only: Vec::new(),
+        size_limit: crate::preflight::SizeLimit::DEFAULT,
     };
     let case = Case {
         name: point.id.clone(),
