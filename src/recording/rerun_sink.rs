@@ -169,25 +169,23 @@ impl RerunSink {
         self.rows_in_block = 0;
         for e in &mut self.entities {
             if !e.labels_logged && !e.steps.is_empty() {
-                self.rec
-                    .log_static(
-                        e.path.as_str(),
-                        &SeriesLines::new()
-                            .with_names(
-                                e.labels.iter().map(|l| format!("{}{l}", self.label_prefix)),
-                            )
-                            .with_colors(
-                                self.series_colours
-                                    .iter()
-                                    .cycle()
-                                    .take(if self.series_colours.is_empty() {
-                                        0
-                                    } else {
-                                        e.labels.len()
-                                    })
-                                    .copied(),
-                            ),
+                let names = SeriesLines::new()
+                    .with_names(e.labels.iter().map(|l| format!("{}{l}", self.label_prefix)));
+                // an empty colour batch would make every series the viewer's one fallback
+                // colour: give colours only when this sink has its own (compare's runs)
+                let lines = if self.series_colours.is_empty() {
+                    names
+                } else {
+                    names.with_colors(
+                        self.series_colours
+                            .iter()
+                            .cycle()
+                            .take(e.labels.len())
+                            .copied(),
                     )
+                };
+                self.rec
+                    .log_static(e.path.as_str(), &lines)
                     .map_err(|err| rerun_error("series names", err))?;
                 e.labels_logged = true;
             }
