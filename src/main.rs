@@ -94,6 +94,19 @@ enum Command {
         #[arg(long, default_value = "compare.rrd")]
         rrd: PathBuf,
     },
+    /// Repairs the recordings of a run that did not close them (killed with `kill -9`, crashed,
+    /// power loss, out of disk): every `.mcap` and `.rrd` under PATH (a run folder, a case
+    /// folder, a study folder or one file) is rewritten from its readable part, up to the last
+    /// complete chunk, so that the standard readers open it (MCAP summary and `rerun rrd verify`
+    /// included). The damaged originals are kept as `<file>.damaged`; complete files are left
+    /// alone.
+    Recover {
+        /// A run folder (`recordings/<study>/<run-id>`), a case folder, or one file.
+        path: PathBuf,
+        /// Print what was done as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Prints the resolved config (every default filled in) of a file or of the default job.
     Config {
         /// Run config (TOML).
@@ -254,6 +267,38 @@ fn run(config: &Option<PathBuf>, json: bool) -> Result<()> {
     Ok(())
 }
 
+fn recover(path: &std::path::Path, json: bool) -> Result<()> {
+    use whipsim::recording::recover::RecoveryAction;
+    let files = whipsim::recording::recover::recover(path)
+        .with_context(|| format!("recovering {}", path.display()))?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&files)?);
+        return Ok(());
+    }
+    for f in &files {
+        match &f.action {
+            RecoveryAction::AlreadyComplete => {
+                println!("complete  {} ({} messages)", f.path.display(), f.messages)
+            }
+            RecoveryAction::Repaired { damaged, stopped } => {
+                let reach = match (f.last_step, f.last_time_s) {
+                    (Some(step), Some(t)) => format!(", up to step {step} (t = {t:.6} s)"),
+                    _ => String::new(),
+                };
+                println!(
+                    "repaired  {} ({} messages{reach}; {} → {} bytes; reading stopped at {stopped}); original kept as {}",
+                    f.path.display(),
+                    f.messages,
+                    f.bytes_before,
+                    f.bytes_after,
+                    damaged.display()
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
 fn main() -> Result<()> {
     let cli = Cli::parse();
     match cli.command {
@@ -305,6 +350,7 @@ fn main() -> Result<()> {
             println!("overlay: {}", rrd.display());
             Ok(())
         }
+        Some(Command::Recover { path, json }) => recover(&path, json),
         Some(Command::Config { config }) => {
             let cfg = load(&config)?;
             print!("{}", cfg.to_toml());

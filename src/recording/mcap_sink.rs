@@ -11,9 +11,8 @@ use std::collections::{BTreeMap, HashMap};
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
 /// Batches queued between the recorder and the writer thread.
@@ -90,10 +89,24 @@ pub struct McapSink {
     batch_values: usize,
     spare: Option<Receiver<Vec<f64>>>,
     worker: Option<JoinHandle<Result<u64, String>>>,
-    failed: Arc<AtomicBool>,
+    /// The writer thread's first error (the OS error of a failed write), set at once.
+    failure: Arc<Mutex<Option<String>>>,
     schemas: HashMap<MessageType, u16>,
     /// Per channel: the names version last sent.
     sent_versions: Vec<Option<u64>>,
+}
+
+/// An error and its sources, `outer: inner: …` (the MCAP crate's I/O error hides the OS error
+/// in its source).
+fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        text.push_str(": ");
+        text.push_str(&s.to_string());
+        source = s.source();
+    }
+    text
 }
 
 fn mcap_error(path: &Path, e: impl std::fmt::Display) -> RecordingError {
@@ -188,7 +201,7 @@ impl McapSink {
             .profile("ros2")
             .library(format!("whipsim {}", env!("CARGO_PKG_VERSION")))
             .create(BufWriter::with_capacity(1 << 20, file))
-            .map_err(|e| mcap_error(path, e))?;
+            .map_err(|e| mcap_error(path, error_chain(&e)))?;
         Ok(Self {
             path: path.to_path_buf(),
             setup: Some(writer),
@@ -197,7 +210,7 @@ impl McapSink {
             batch_values: 0,
             spare: None,
             worker: None,
-            failed: Arc::new(AtomicBool::new(false)),
+            failure: Arc::new(Mutex::new(None)),
             schemas: HashMap::new(),
             sent_versions: Vec::new(),
         })
@@ -228,7 +241,7 @@ impl McapSink {
                         schema::SCHEMA_ENCODING,
                         kind.definition().as_bytes(),
                     )
-                    .map_err(|e| mcap_error(&path, e))?;
+                    .map_err(|e| mcap_error(&path, error_chain(&e)))?;
                 self.schemas.insert(kind, id);
                 id
             }
@@ -244,7 +257,7 @@ impl McapSink {
         let id = self
             .writer()?
             .add_channel(schema_id, topic, schema::MESSAGE_ENCODING, &metadata)
-            .map_err(|e| mcap_error(&path, e))?;
+            .map_err(|e| mcap_error(&path, error_chain(&e)))?;
         self.sent_versions.push(None);
         Ok(ChannelId {
             mcap: id,
@@ -264,7 +277,9 @@ impl McapSink {
         };
         if let (Some(w), true) = (self.setup.as_mut(), self.batch.is_empty()) {
             let path = self.path.clone();
-            return w.write_metadata(&record).map_err(|e| mcap_error(&path, e));
+            return w
+                .write_metadata(&record)
+                .map_err(|e| mcap_error(&path, error_chain(&e)));
         }
         self.send(Command::Metadata(record), 0)
     }
@@ -286,7 +301,7 @@ impl McapSink {
         };
         self.writer()?
             .attach(&attachment)
-            .map_err(|e| mcap_error(&path, e))
+            .map_err(|e| mcap_error(&path, error_chain(&e)))
     }
 
     fn start(&mut self) -> Result<(), RecordingError> {
@@ -295,7 +310,7 @@ impl McapSink {
         };
         let (sender, receiver) = sync_channel::<Vec<Command>>(QUEUE_LENGTH);
         let (spare_sender, spare_receiver) = sync_channel::<Vec<f64>>(SPARE_BUFFERS);
-        let failed = self.failed.clone();
+        let failure = self.failure.clone();
         let mut worker = Worker {
             writer,
             encoders: Vec::new(),
@@ -313,8 +328,9 @@ impl McapSink {
                         continue; // drain so the recorder never blocks
                     }
                     if let Err(e) = worker.handle(command) {
-                        failed.store(true, Ordering::Relaxed);
-                        first_error = Some(e.to_string());
+                        let text = error_chain(&e);
+                        *failure.lock().unwrap_or_else(|p| p.into_inner()) = Some(text.clone());
+                        first_error = Some(text);
                     }
                 }
                 // the queue closed: finish the file
@@ -322,7 +338,7 @@ impl McapSink {
                     .writer
                     .finish()
                     .map(|_| ())
-                    .map_err(|e| e.to_string());
+                    .map_err(|e| error_chain(&e));
                 let flushed = worker
                     .writer
                     .into_inner()
@@ -357,11 +373,13 @@ impl McapSink {
         if self.sender.is_none() {
             self.start()?;
         }
-        if self.failed.load(Ordering::Relaxed) {
-            return Err(RecordingError::Mcap(format!(
-                "{}: the writer failed (details when the file is closed)",
-                self.path.display()
-            )));
+        let failure = self
+            .failure
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .clone();
+        if let Some(e) = failure {
+            return Err(mcap_error(&self.path, e));
         }
         let sender = self.sender.as_ref().ok_or_else(|| {
             RecordingError::Mcap(format!("{}: already closed", self.path.display()))
@@ -470,7 +488,8 @@ impl McapSink {
         if self.sender.is_none() && self.worker.is_none() {
             if let Some(mut w) = self.setup.take() {
                 // nothing was written: finish from here
-                w.finish().map_err(|e| mcap_error(&self.path, e))?;
+                w.finish()
+                    .map_err(|e| mcap_error(&self.path, error_chain(&e)))?;
             }
         }
         self.sender = None; // closes the queue

@@ -13,6 +13,7 @@
 //! - Durable: a failed, interrupted or panicking run leaves files the official readers open,
 //!   ending with a record of how the run ended. [`install_interrupt_handler`] wires Ctrl-C to
 //!   [`crate::solver::Analysis::stop_flag`].
+//! - [`recover`] repairs the files of a run that did not close them (`kill -9`, full disk).
 //! - [`replay`] turns an MCAP file back into a `.rrd`; [`compare`] sets two runs side by side.
 //!
 //! Only this module names `rerun`, `mcap` and `indicatif`.
@@ -25,6 +26,7 @@ mod interrupt;
 mod mcap_sink;
 mod progress;
 mod recorder;
+pub mod recover;
 pub mod replay;
 mod rerun_sink;
 mod run_dir;
@@ -41,7 +43,7 @@ pub use rerun_sink::{
     default_blueprint, LayoutContent, APPLICATION_ID, ITERATION_TIMELINE, STEP_TIMELINE,
     TIME_TIMELINE,
 };
-pub use run_dir::{check_name, RunDirectory};
+pub use run_dir::{check_name, write_atomically, write_json_atomically, RunDirectory};
 pub use series::{write_series_rrd, Series};
 pub use settings::{RecordingLevel, RecordingSettings, StepRange};
 

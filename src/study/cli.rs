@@ -249,8 +249,9 @@ pub fn run_from_args(args: &StudyArgs, embedded: &str, source_name: &str) -> any
         "cases": ok.iter().map(|o| &o.summary).collect::<Vec<_>>(),
         "errors": errors,
     });
-    write_json(&dir.join("summary.json"), &summary)?;
-    if options.plots {
+    // written before anything is printed, reported after the table: the cases ran either way
+    let written = write_json(&dir.join("summary.json"), &summary);
+    if options.plots && written.is_ok() {
         if let Err(e) = super::figures::write_figures(&dir, &file.study.name, &ok) {
             eprintln!("warning: plots not written: {e}");
         }
@@ -277,10 +278,30 @@ pub fn run_from_args(args: &StudyArgs, embedded: &str, source_name: &str) -> any
                 }
             }
         }
-        println!("summary: {}", dir.join("summary.json").display());
+        if written.is_ok() {
+            println!("summary: {}", dir.join("summary.json").display());
+        }
     }
     for e in &errors {
         eprintln!("error: {e}");
+    }
+    for o in ok.iter().filter(|o| o.summary.status != "completed") {
+        eprintln!(
+            "case {} {}: {}",
+            o.summary.name, o.summary.status, o.summary.message
+        );
+    }
+    if let Err(e) = written {
+        anyhow::bail!(
+            "the study summary could not be written: {e}; the cases ran (table above{}), \
+             their folders are under {}",
+            if errors.is_empty() {
+                ""
+            } else {
+                ", errors above"
+            },
+            dir.display()
+        );
     }
     let failed: Vec<&str> = ok
         .iter()
@@ -318,6 +339,7 @@ pub fn budget_main(embedded: &str, studies: &[(&str, &str)]) -> anyhow::Result<(
     };
     let budget: BudgetFile =
         toml::from_str(&text).map_err(|e| anyhow::anyhow!("damping budget file: {e}"))?;
+    super::config::check_folder_name("name", &budget.name)?;
     let mut options = RunOptions {
         recording: recording_settings(&args, "summary")?,
         root: args.out.clone(),
@@ -358,7 +380,6 @@ pub fn budget_main(embedded: &str, studies: &[(&str, &str)]) -> anyhow::Result<(
     }
     let refs: Vec<&CaseOutcome> = all.iter().collect();
     let run_id = if options.recording.is_some() {
-        std::fs::create_dir_all(options.root.join(&budget.name))?;
         crate::recording::RunDirectory::next_run_id(&options.root, &budget.name)?
     } else {
         "unrecorded".into()

@@ -92,7 +92,6 @@ pub fn comparison_main(
         ..RunOptions::default()
     };
     let run_id = if options.recording.is_some() {
-        std::fs::create_dir_all(options.root.join(&spec.name))?;
         RunDirectory::next_run_id(&options.root, &spec.name)?
     } else {
         "unrecorded".into()

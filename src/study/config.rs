@@ -77,6 +77,44 @@ pub struct Case {
     pub config: RunConfig,
 }
 
+/// Longest study or case name, characters (each becomes a folder name).
+pub const MAX_NAME_CHARS: usize = 100;
+
+/// Refuses a name that is not a plain folder name: 1–[`MAX_NAME_CHARS`] letters, digits, `.`,
+/// `_` or `-`, not starting with `.` (so no separator, no `..`, no absolute path).
+pub fn check_folder_name(field: &str, name: &str) -> Result<(), ConfigError> {
+    let count = name.chars().count();
+    if count == 0 {
+        return Err(ConfigError::invalid(field, "\"\"", "must not be empty"));
+    }
+    if count > MAX_NAME_CHARS {
+        let shown: String = name.chars().take(40).collect();
+        return Err(ConfigError::invalid(
+            field,
+            format!("\"{shown}…\" ({count} characters)"),
+            format!("at most {MAX_NAME_CHARS} characters (it becomes a folder name)"),
+        ));
+    }
+    if name.contains('/') || name.contains('\\') || name.starts_with('.') {
+        return Err(ConfigError::invalid(
+            field,
+            format!("{name:?}"),
+            "must be a plain folder name: no `/` or `\\`, not starting with `.` (no `..`, no absolute path)",
+        ));
+    }
+    if !name
+        .chars()
+        .all(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-'))
+    {
+        return Err(ConfigError::invalid(
+            field,
+            format!("{name:?}"),
+            "use letters, digits, `.`, `_` and `-` only (it becomes a folder name)",
+        ));
+    }
+    Ok(())
+}
+
 /// Deep-merges `overrides` into `base`: tables merge key by key, other values replace.
 pub fn merge(base: &mut toml::Table, overrides: &toml::Table) {
     for (key, value) in overrides {
@@ -90,12 +128,14 @@ pub fn merge(base: &mut toml::Table, overrides: &toml::Table) {
 }
 
 impl StudyFile {
-    /// Parses a study file.
+    /// Parses a study file and checks its name (it becomes a folder name).
     pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ConfigError> {
-        toml::from_str(text).map_err(|e| ConfigError::Parse {
+        let file: Self = toml::from_str(text).map_err(|e| ConfigError::Parse {
             source_name: source_name.to_string(),
             message: e.to_string(),
-        })
+        })?;
+        check_folder_name("study.name", &file.study.name)?;
+        Ok(file)
     }
 
     /// Resolves every case into a run config (validated as a config).
@@ -124,6 +164,20 @@ impl StudyFile {
                         format!("case[{i}].name"),
                         &spec.name,
                         "use letters, digits, `_` and `-` only",
+                    ));
+                }
+                check_folder_name(&format!("case[{i}].name"), &spec.name)?;
+                // the recording is named `<study>-<case>`
+                let recording_name =
+                    self.study.name.chars().count() + 1 + spec.name.chars().count();
+                if recording_name > MAX_NAME_CHARS {
+                    return Err(ConfigError::invalid(
+                        format!("case[{i}].name"),
+                        &spec.name,
+                        format!(
+                            "with study.name it names the recording `<study>-<case>` of \
+                             {recording_name} characters, at most {MAX_NAME_CHARS}: shorten either"
+                        ),
                     ));
                 }
                 if !names.insert(spec.name.clone()) {

@@ -297,6 +297,20 @@ pub fn run_case(
             }
         })
         .collect();
+    let mut message = report.message.clone();
+    if report.status != "completed" && report.status != "interrupted" {
+        // say how far the run got, and that what was written is kept
+        message.push_str(&format!(
+            " — the run stopped after step {} of {steps} (t = {:.6} s of {:.6} s)",
+            report.steps, report.final_time_s, case.config.solver.duration_s
+        ));
+        if let Some(dir) = &recording_dir {
+            message.push_str(&format!(
+                "; the recording up to there is kept: `whipsim recover {dir}` repairs it if it \
+                 was not closed"
+            ));
+        }
+    }
     let e = &report.energy;
     let given = e.work_input_j + e.initial_mechanical_j;
     let mut dissipated_j = BTreeMap::new();
@@ -327,7 +341,7 @@ pub fn run_case(
         name: case.name.clone(),
         description: case.description.clone(),
         status: report.status.clone(),
-        message: report.message.clone(),
+        message,
         steps: report.steps,
         newton_iterations: report.counters.iterations,
         factorizations: report.counters.factorizations,
@@ -354,6 +368,7 @@ pub fn run_case(
         notes,
         recording_dir,
     };
+    let mut summary = summary;
     if let Some(dir) = &case_dir {
         // the recorder wrote summary.json (steps, iterations, wall time, ledger); add the study's
         let mut value = std::fs::read_to_string(dir.summary())
@@ -363,7 +378,16 @@ pub fn run_case(
             .unwrap_or_else(|| serde_json::json!({}));
         value["case"] = serde_json::to_value(&summary)?;
         value["report"] = serde_json::to_value(&report)?;
-        dir.write_summary(&value)?;
+        // the case ran: a summary that cannot be written (full disk) is reported with the case,
+        // not as a case that failed to start
+        if let Err(e) = dir.write_summary(&value) {
+            let note = format!("the case summary could not be written: {e}");
+            summary.message.push_str(&format!(" ({note})"));
+            summary.notes.push(note);
+            if summary.status == "completed" {
+                summary.status = "summary_not_written".into();
+            }
+        }
     }
     Ok(CaseOutcome {
         summary,
@@ -396,7 +420,8 @@ pub fn run_study(
     }
     let study = file.study.name.clone();
     let run_id = if options.recording.is_some() {
-        std::fs::create_dir_all(options.root.join(&study))?;
+        // names were checked when the file was read and the cases resolved (above); this
+        // creates the run folder exclusively, so concurrent runs never share one
         RunDirectory::next_run_id(&options.root, &study)?
     } else {
         "unrecorded".to_string()
@@ -464,13 +489,11 @@ pub fn study_dir(options: &RunOptions, study: &str, run_id: &str) -> PathBuf {
     }
 }
 
-/// Writes `value` as pretty JSON to `path`.
-pub fn write_json(path: &Path, value: &serde_json::Value) -> std::io::Result<()> {
-    if let Some(parent) = path.parent() {
-        std::fs::create_dir_all(parent)?;
-    }
-    std::fs::write(
-        path,
-        serde_json::to_string_pretty(value).unwrap_or_default(),
-    )
+/// Writes `value` as pretty JSON to `path`, atomically (a temporary file renamed over it: never
+/// an empty or half-written file); the error names the file and the OS error.
+pub fn write_json(
+    path: &Path,
+    value: &serde_json::Value,
+) -> Result<(), crate::recording::RecordingError> {
+    crate::recording::write_json_atomically(path, value)
 }

@@ -1,0 +1,557 @@
+//! Repairing recordings after a crash (`kill -9`, power loss, a full disk): `whipsim recover`.
+//!
+//! A writer that is killed leaves an MCAP file whose last chunk is incomplete and that has no
+//! summary section or footer (the standard readers refuse it), and a `.rrd` without its stream
+//! footer (`rerun rrd verify` refuses it). Recovery reads each file from the start as far as it
+//! is whole and writes it again, closed properly:
+//!
+//! - MCAP: every record up to the last complete chunk (chunk CRCs checked before any of its
+//!   messages is taken), schemas and channels with their ids, attachments and metadata; then a
+//!   final `/run/end` record and `run_end` metadata saying the run was recovered, and the
+//!   summary, indexes and footer. The reading is schema-agnostic (messages are copied as bytes).
+//! - `.rrd`: every message the decoder reads, encoded again with the stream footer.
+//!
+//! The damaged original is kept beside the repaired file as `<name>.damaged`; a file that is
+//! already complete is left alone. A case folder without `summary.json` gets one that says the
+//! run was recovered.
+
+use super::cdr;
+use super::schema;
+use super::RecordingError;
+use mcap::records::{MessageHeader, Metadata, Record};
+use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
+use rerun::external::re_log_encoding::{CrateVersion, DecoderApp, Encoder, EncodingOptions};
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::{BufReader, BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// What recovery did to one file.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RecoveryAction {
+    /// The file was complete: left alone.
+    AlreadyComplete,
+    /// The file was rewritten from its readable part; the original is kept at `damaged`.
+    Repaired {
+        /// The damaged original, kept.
+        damaged: PathBuf,
+        /// Why the reading stopped (the first unreadable record, or the end of the file).
+        stopped: String,
+    },
+}
+
+/// One file recovery looked at.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct RecoveredFile {
+    /// The file (repaired in place).
+    pub path: PathBuf,
+    /// What was done.
+    pub action: RecoveryAction,
+    /// Messages in the file now (MCAP messages, or Rerun log messages).
+    pub messages: u64,
+    /// Size before, bytes.
+    pub bytes_before: u64,
+    /// Size after, bytes.
+    pub bytes_after: u64,
+    /// MCAP only: the last recorded step found (`/energy` sequence), if any.
+    pub last_step: Option<u64>,
+    /// MCAP only: the log time of the last message, s.
+    pub last_time_s: Option<f64>,
+}
+
+fn io_error(path: &Path, source: std::io::Error) -> RecordingError {
+    RecordingError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+fn mcap_error(path: &Path, e: impl std::fmt::Display) -> RecordingError {
+    RecordingError::Mcap(format!("{}: {e}", path.display()))
+}
+
+/// Recovers `path`: a `.mcap` or `.rrd` file, or a folder (a run or a case folder, or a whole
+/// study), in which every `.mcap` and `.rrd` file is recovered. Returns what was done, file by
+/// file.
+pub fn recover(path: &Path) -> Result<Vec<RecoveredFile>, RecordingError> {
+    let meta = std::fs::metadata(path).map_err(|e| io_error(path, e))?;
+    if meta.is_file() {
+        return Ok(vec![recover_file(path)?]);
+    }
+    let mut files = Vec::new();
+    collect_recordings(path, 0, &mut files)?;
+    files.sort();
+    if files.is_empty() {
+        return Err(RecordingError::InvalidSetting {
+            field: "RUN_DIR",
+            value: path.display().to_string(),
+            reason: "holds no .mcap or .rrd file".into(),
+        });
+    }
+    let mut done = Vec::new();
+    for file in &files {
+        done.push(recover_file(file)?);
+    }
+    write_missing_summaries(&done)?;
+    Ok(done)
+}
+
+fn recover_file(path: &Path) -> Result<RecoveredFile, RecordingError> {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("mcap") => recover_mcap(path),
+        Some("rrd") => recover_rrd(path),
+        _ => Err(RecordingError::InvalidSetting {
+            field: "RUN_DIR",
+            value: path.display().to_string(),
+            reason: "not a .mcap or .rrd file".into(),
+        }),
+    }
+}
+
+/// The folders of a study are at most `<study>/<run>/<case>` deep.
+const MAX_DEPTH: usize = 4;
+
+fn collect_recordings(
+    dir: &Path,
+    depth: usize,
+    out: &mut Vec<PathBuf>,
+) -> Result<(), RecordingError> {
+    for entry in std::fs::read_dir(dir).map_err(|e| io_error(dir, e))? {
+        let entry = entry.map_err(|e| io_error(dir, e))?;
+        let path = entry.path();
+        let kind = entry.file_type().map_err(|e| io_error(&path, e))?;
+        if kind.is_dir() && depth < MAX_DEPTH {
+            collect_recordings(&path, depth + 1, out)?;
+        } else if kind.is_file()
+            && matches!(
+                path.extension().and_then(|e| e.to_str()),
+                Some("mcap" | "rrd")
+            )
+        {
+            out.push(path);
+        }
+    }
+    Ok(())
+}
+
+/// `<dir>/.<name>.recovering-<pid>`: the repaired file while it is written.
+fn temporary_beside(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}.recovering-{}", std::process::id()))
+}
+
+/// Keeps the original as `<name>.damaged` and moves the repaired file into its place.
+fn swap_in(path: &Path, repaired: &Path) -> Result<PathBuf, RecordingError> {
+    let mut damaged = path.as_os_str().to_owned();
+    damaged.push(".damaged");
+    let damaged = PathBuf::from(damaged);
+    std::fs::rename(path, &damaged).map_err(|e| io_error(path, e))?;
+    std::fs::rename(repaired, path).map_err(|e| io_error(path, e))?;
+    Ok(damaged)
+}
+
+fn file_size(path: &Path) -> u64 {
+    std::fs::metadata(path).map(|m| m.len()).unwrap_or(0)
+}
+
+/// Whether the standard reader opens the whole file: summary present, every message readable.
+fn mcap_is_complete(bytes: &[u8]) -> bool {
+    if !matches!(mcap::Summary::read(bytes), Ok(Some(_))) {
+        return false;
+    }
+    match mcap::MessageStream::new(bytes) {
+        Ok(stream) => stream.into_iter().all(|m| m.is_ok()),
+        Err(_) => false,
+    }
+}
+
+/// What the salvage of an MCAP file found.
+struct McapSalvage {
+    messages: u64,
+    stopped: String,
+    last_step: Option<u64>,
+    last_time_ns: Option<u64>,
+    run_end_channel: Option<u16>,
+}
+
+/// Recovers one MCAP file (see the [module documentation](self)).
+pub fn recover_mcap(path: &Path) -> Result<RecoveredFile, RecordingError> {
+    let bytes = std::fs::read(path).map_err(|e| io_error(path, e))?;
+    let bytes_before = bytes.len() as u64;
+    if mcap_is_complete(&bytes) {
+        let messages = mcap::Summary::read(&bytes)
+            .ok()
+            .flatten()
+            .and_then(|s| s.stats)
+            .map_or(0, |s| s.message_count);
+        return Ok(RecoveredFile {
+            path: path.to_path_buf(),
+            action: RecoveryAction::AlreadyComplete,
+            messages,
+            bytes_before,
+            bytes_after: bytes_before,
+            last_step: None,
+            last_time_s: None,
+        });
+    }
+    let temporary = temporary_beside(path);
+    let result = salvage_mcap(path, &bytes, &temporary);
+    let salvage = match result {
+        Ok(s) => s,
+        Err(e) => {
+            let _ = std::fs::remove_file(&temporary);
+            return Err(e);
+        }
+    };
+    drop(bytes);
+    let damaged = swap_in(path, &temporary)?;
+    Ok(RecoveredFile {
+        path: path.to_path_buf(),
+        action: RecoveryAction::Repaired {
+            damaged,
+            stopped: salvage.stopped,
+        },
+        messages: salvage.messages,
+        bytes_before,
+        bytes_after: file_size(path),
+        last_step: salvage.last_step,
+        last_time_s: salvage.last_time_ns.map(|t| t as f64 * 1e-9),
+    })
+}
+
+fn salvage_mcap(
+    path: &Path,
+    bytes: &[u8],
+    temporary: &Path,
+) -> Result<McapSalvage, RecordingError> {
+    let file = File::create(temporary).map_err(|e| io_error(temporary, e))?;
+    let mut writer: Option<mcap::Writer<BufWriter<File>>> = None;
+    let mut file = Some(file);
+    let mut open = |profile: &str,
+                    library: &str,
+                    writer: &mut Option<mcap::Writer<BufWriter<File>>>|
+     -> Result<(), RecordingError> {
+        if writer.is_some() {
+            return Ok(());
+        }
+        let Some(f) = file.take() else {
+            return Ok(());
+        };
+        let w = mcap::WriteOptions::new()
+            .compression(Some(mcap::Compression::Zstd))
+            .profile(profile)
+            .library(if library.is_empty() {
+                format!("whipsim {} (recovered)", env!("CARGO_PKG_VERSION"))
+            } else {
+                format!(
+                    "{library}; recovered by whipsim {}",
+                    env!("CARGO_PKG_VERSION")
+                )
+            })
+            .create(BufWriter::with_capacity(1 << 20, f))
+            .map_err(|e| mcap_error(temporary, e))?;
+        *writer = Some(w);
+        Ok(())
+    };
+    let mut reader = LinearReader::new_with_options(
+        LinearReaderOptions::default()
+            .with_skip_end_magic(true)
+            .with_record_length_limit(bytes.len())
+            .with_validate_chunk_crcs(true)
+            .with_prevalidate_chunk_crcs(true),
+    );
+    let mut rest = bytes;
+    let mut salvage = McapSalvage {
+        messages: 0,
+        stopped: "the end of the file".into(),
+        last_step: None,
+        last_time_ns: None,
+        run_end_channel: None,
+    };
+    let mut energy_channel: Option<u16> = None;
+    let out = |e: mcap::McapError| mcap_error(temporary, e);
+    loop {
+        let event = match reader.next_event() {
+            None => break,
+            Some(Err(e)) => {
+                salvage.stopped = format!("an unreadable record: {e}");
+                break;
+            }
+            Some(Ok(event)) => event,
+        };
+        match event {
+            LinearReadEvent::ReadRequest(need) => {
+                let n = need.min(rest.len());
+                reader.insert(n).copy_from_slice(&rest[..n]);
+                reader.notify_read(n);
+                rest = &rest[n..];
+            }
+            LinearReadEvent::Record { data, opcode } => {
+                let record = match mcap::parse_record(opcode, data) {
+                    Ok(r) => r,
+                    Err(e) => {
+                        salvage.stopped = format!("an unreadable record: {e}");
+                        break;
+                    }
+                };
+                match record {
+                    Record::Header(h) => open(&h.profile, &h.library, &mut writer)?,
+                    Record::Schema { header, data } => {
+                        open("", "", &mut writer)?;
+                        if let Some(w) = writer.as_mut() {
+                            w.add_schema_with_id(header.id, &header.name, &header.encoding, &data)
+                                .map_err(out)?;
+                        }
+                    }
+                    Record::Channel(c) => {
+                        open("", "", &mut writer)?;
+                        if let Some(w) = writer.as_mut() {
+                            w.add_channel_with_id(
+                                c.id,
+                                c.schema_id,
+                                &c.topic,
+                                &c.message_encoding,
+                                &c.metadata,
+                            )
+                            .map_err(out)?;
+                        }
+                        if c.topic == schema::RUN_END_TOPIC {
+                            salvage.run_end_channel = Some(c.id);
+                        }
+                        if c.topic == schema::ENERGY_TOPIC {
+                            energy_channel = Some(c.id);
+                        }
+                    }
+                    Record::Message { header, data } => {
+                        open("", "", &mut writer)?;
+                        if let Some(w) = writer.as_mut() {
+                            w.write_to_known_channel(&header, &data).map_err(out)?;
+                        }
+                        salvage.messages += 1;
+                        salvage.last_time_ns = Some(
+                            salvage
+                                .last_time_ns
+                                .map_or(header.log_time, |t| t.max(header.log_time)),
+                        );
+                        if Some(header.channel_id) == energy_channel {
+                            salvage.last_step = Some(header.sequence as u64);
+                        }
+                    }
+                    Record::Attachment { header, data, .. } => {
+                        open("", "", &mut writer)?;
+                        if let Some(w) = writer.as_mut() {
+                            w.attach(&mcap::Attachment {
+                                log_time: header.log_time,
+                                create_time: header.create_time,
+                                name: header.name.clone(),
+                                media_type: header.media_type.clone(),
+                                data,
+                            })
+                            .map_err(out)?;
+                        }
+                    }
+                    Record::Metadata(m) => {
+                        open("", "", &mut writer)?;
+                        if let Some(w) = writer.as_mut() {
+                            w.write_metadata(&m).map_err(out)?;
+                        }
+                    }
+                    Record::DataEnd(_) => {
+                        salvage.stopped = "the end of the data section".into();
+                        break;
+                    }
+                    // indexes and summary records are rebuilt by the writer
+                    _ => {}
+                }
+            }
+        }
+    }
+    open("", "", &mut writer)?;
+    let Some(mut writer) = writer else {
+        return Err(mcap_error(path, "nothing readable"));
+    };
+    if salvage.messages == 0 && bytes.len() < 8 {
+        return Err(mcap_error(path, "not an MCAP file (too short)"));
+    }
+    write_recovery_end(&mut writer, &salvage, bytes.len(), temporary)?;
+    writer.finish().map_err(out)?;
+    let mut inner = writer.into_inner();
+    inner.flush().map_err(|e| io_error(temporary, e))?;
+    inner
+        .get_ref()
+        .sync_all()
+        .map_err(|e| io_error(temporary, e))?;
+    Ok(salvage)
+}
+
+/// The record of how the run ended: a `/run/end` message (when the file has that channel) and
+/// `run_end` metadata, as the recorder writes them.
+fn write_recovery_end<W: std::io::Write + std::io::Seek>(
+    writer: &mut mcap::Writer<W>,
+    salvage: &McapSalvage,
+    source_bytes: usize,
+    temporary: &Path,
+) -> Result<(), RecordingError> {
+    let steps = salvage.last_step.unwrap_or(0);
+    let time_s = salvage.last_time_ns.unwrap_or(0) as f64 * 1e-9;
+    let description = format!(
+        "recovered by `whipsim recover`: the writer stopped without closing the file (killed, \
+         crashed or out of disk); {} messages up to the last complete chunk were kept, up to \
+         step {steps}, t = {time_s:.6} s; the reading stopped at {}",
+        salvage.messages, salvage.stopped
+    );
+    let out = |e: mcap::McapError| mcap_error(temporary, e);
+    if let Some(channel) = salvage.run_end_channel {
+        let json = serde_json::json!({
+            "status": "recovered",
+            "description": description,
+            "steps": steps,
+            "time_s": time_s,
+        })
+        .to_string();
+        let log_time = salvage.last_time_ns.unwrap_or(0);
+        writer
+            .write_to_known_channel(
+                &MessageHeader {
+                    channel_id: channel,
+                    sequence: steps.min(u32::MAX as u64) as u32,
+                    log_time,
+                    publish_time: log_time,
+                },
+                &cdr::encode_string(&json),
+            )
+            .map_err(out)?;
+    }
+    let mut entries = BTreeMap::new();
+    entries.insert("status".to_string(), "recovered".to_string());
+    entries.insert("description".to_string(), description);
+    entries.insert("steps".to_string(), steps.to_string());
+    entries.insert("time_s".to_string(), format!("{time_s:e}"));
+    entries.insert("source_bytes".to_string(), source_bytes.to_string());
+    writer
+        .write_metadata(&Metadata {
+            name: schema::RUN_END_METADATA.to_string(),
+            metadata: entries,
+        })
+        .map_err(out)
+}
+
+/// Recovers one `.rrd` file (see the [module documentation](self)).
+pub fn recover_rrd(path: &Path) -> Result<RecoveredFile, RecordingError> {
+    let bytes_before = file_size(path);
+    let source = File::open(path).map_err(|e| io_error(path, e))?;
+    let temporary = temporary_beside(path);
+    let result = (|| {
+        let target = File::create(&temporary).map_err(|e| io_error(&temporary, e))?;
+        let mut encoder = Encoder::new_eager(
+            CrateVersion::LOCAL,
+            EncodingOptions::PROTOBUF_COMPRESSED,
+            BufWriter::with_capacity(1 << 20, target),
+        )
+        .map_err(|e| RecordingError::Rerun(format!("{}: {e}", temporary.display())))?;
+        let mut decoder = DecoderApp::decode_lazy(BufReader::with_capacity(1 << 20, source));
+        let mut messages = 0u64;
+        let mut stopped = "the end of the file".to_string();
+        let mut clean = true;
+        for message in decoder.by_ref() {
+            match message {
+                Ok(message) => {
+                    encoder.append(&message).map_err(|e| {
+                        RecordingError::Rerun(format!("{}: {e}", temporary.display()))
+                    })?;
+                    messages += 1;
+                }
+                Err(e) => {
+                    stopped = format!("an unreadable message: {e}");
+                    clean = false;
+                    break;
+                }
+            }
+        }
+        let has_footer = decoder.rrd_manifests().is_ok_and(|m| !m.is_empty());
+        encoder
+            .finish()
+            .map_err(|e| RecordingError::Rerun(format!("{}: {e}", temporary.display())))?;
+        let inner = encoder
+            .into_inner()
+            .map_err(|e| RecordingError::Rerun(format!("{}: {e}", temporary.display())))?;
+        let file = inner
+            .into_inner()
+            .map_err(|e| io_error(&temporary, e.into_error()))?;
+        file.sync_all().map_err(|e| io_error(&temporary, e))?;
+        Ok::<_, RecordingError>((messages, stopped, clean && has_footer))
+    })();
+    let (messages, stopped, complete) = match result {
+        Ok(r) => r,
+        Err(e) => {
+            let _ = std::fs::remove_file(&temporary);
+            return Err(e);
+        }
+    };
+    if complete {
+        let _ = std::fs::remove_file(&temporary);
+        return Ok(RecoveredFile {
+            path: path.to_path_buf(),
+            action: RecoveryAction::AlreadyComplete,
+            messages,
+            bytes_before,
+            bytes_after: bytes_before,
+            last_step: None,
+            last_time_s: None,
+        });
+    }
+    if messages == 0 {
+        let _ = std::fs::remove_file(&temporary);
+        return Err(RecordingError::Rerun(format!(
+            "{}: no readable Rerun message ({stopped})",
+            path.display()
+        )));
+    }
+    let damaged = swap_in(path, &temporary)?;
+    Ok(RecoveredFile {
+        path: path.to_path_buf(),
+        action: RecoveryAction::Repaired { damaged, stopped },
+        messages,
+        bytes_before,
+        bytes_after: file_size(path),
+        last_step: None,
+        last_time_s: None,
+    })
+}
+
+/// A case folder whose run was killed has no `summary.json`: write one saying so (the
+/// recorder writes it when it closes the files).
+fn write_missing_summaries(done: &[RecoveredFile]) -> Result<(), RecordingError> {
+    let mut folders: BTreeMap<PathBuf, Vec<&RecoveredFile>> = BTreeMap::new();
+    for f in done {
+        if let Some(dir) = f.path.parent() {
+            folders.entry(dir.to_path_buf()).or_default().push(f);
+        }
+    }
+    for (dir, files) in folders {
+        let summary = dir.join("summary.json");
+        let repaired = files
+            .iter()
+            .any(|f| matches!(f.action, RecoveryAction::Repaired { .. }));
+        if summary.exists() || !repaired {
+            continue;
+        }
+        let mcap = files.iter().find(|f| f.last_step.is_some());
+        let value = serde_json::json!({
+            "end": {
+                "status": "recovered",
+                "description": "the run did not close its files (killed, crashed or out of disk); \
+                                `whipsim recover` repaired them up to the last complete chunk",
+                "steps": mcap.and_then(|f| f.last_step),
+                "time_s": mcap.and_then(|f| f.last_time_s),
+            },
+            "recovery": files,
+        });
+        super::run_dir::write_json_atomically(&summary, &value)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,462 @@
+//! Files that survive anything, tried with real processes, signals and files: names refused
+//! before any folder exists, concurrent copies of one study each in their own run, `kill -9`
+//! mid-run then `whipsim recover`, and a write error (a real file-size limit) that stops the run
+//! with a message naming the file and the OS error.
+
+use std::collections::BTreeMap;
+use std::io::BufReader;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+use whipsim::recording::cdr::decode_string;
+use whipsim::recording::{schema, RunDirectory};
+use whipsim::study::StudyFile;
+
+const WHIPSIM: &str = env!("CARGO_BIN_EXE_whipsim");
+const STUDY_BINARY: &str = env!("CARGO_BIN_EXE_dry_whipping");
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("whipsim-durable-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A small study: the default submarine in vacuum released from a 2-node deflection, `cases`
+/// cases, `duration_s` simulated.
+fn study_text(name: &str, duration_s: f64, cases: &[&str]) -> String {
+    let mut text = format!(
+        r#"
+[study]
+name = "{name}"
+description = "durability test"
+[base]
+[base.hull]
+preset = "default_submarine"
+[base.solver]
+dt_s = 5.0e-4
+duration_s = {duration_s}
+[base.initial]
+mode = "vertical_2node"
+displacement_m = 0.02
+"#
+    );
+    for (i, case) in cases.iter().enumerate() {
+        text.push_str(&format!(
+            "[[case]]\nname = \"{case}\"\nset = {{ damping = [{{ kind = \"modal\", zeta = {} }}] }}\n",
+            0.01 * (i + 1) as f64
+        ));
+    }
+    text
+}
+
+fn write_study(dir: &Path, text: &str) -> PathBuf {
+    let path = dir.join("study.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Every entry under `dir`, recursively (relative paths).
+fn tree(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            out.push(p.strip_prefix(dir).unwrap().to_path_buf());
+            if p.is_dir() {
+                stack.push(p);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// Reads an MCAP file with the standard reader: summary, every message. Returns the messages
+/// per topic (sequence, data) and the message count of the statistics.
+/// Messages per topic: (sequence, CDR payload).
+type Topics = BTreeMap<String, Vec<(u32, Vec<u8>)>>;
+
+fn read_mcap(path: &Path) -> (Topics, u64) {
+    let bytes = std::fs::read(path).unwrap();
+    let summary = mcap::Summary::read(&bytes)
+        .unwrap_or_else(|e| panic!("{}: summary: {e}", path.display()))
+        .unwrap_or_else(|| panic!("{}: no summary section", path.display()));
+    let mut by_topic = Topics::new();
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap_or_else(|e| panic!("{}: a message does not read: {e}", path.display()));
+        by_topic
+            .entry(m.channel.topic.clone())
+            .or_default()
+            .push((m.sequence, m.data.into_owned()));
+    }
+    let count = summary.stats.expect("statistics").message_count;
+    (by_topic, count)
+}
+
+/// The JSON of the last `/run/end` message.
+fn run_end(by_topic: &Topics) -> serde_json::Value {
+    let last = by_topic[schema::RUN_END_TOPIC].last().expect("/run/end");
+    serde_json::from_str(&decode_string(&last.1).unwrap()).unwrap()
+}
+
+/// Decodes a `.rrd` with the Rerun crate's decoder: (messages, footer present).
+fn read_rrd(path: &Path) -> (u64, bool) {
+    use rerun::external::re_log_encoding::DecoderApp;
+    let file = std::fs::File::open(path).unwrap();
+    let mut decoder = DecoderApp::decode_lazy(BufReader::new(file));
+    let mut messages = 0;
+    for m in decoder.by_ref() {
+        let _message =
+            m.unwrap_or_else(|e| panic!("{}: a message does not decode: {e}", path.display()));
+        messages += 1;
+    }
+    let bytes = std::fs::read(path).unwrap();
+    let footer = bytes.len() > 12 && &bytes[bytes.len() - 12..bytes.len() - 4] == b"RRF2FOOT";
+    let manifests = decoder.rrd_manifests().is_ok_and(|m| !m.is_empty());
+    (messages, footer && manifests)
+}
+
+/// Checks one finished case folder: both files read completely and the run completed.
+fn assert_case_complete(dir: &Path) {
+    let (topics, count) = read_mcap(&dir.join("run.mcap"));
+    assert!(count > 0, "{}: no message", dir.display());
+    assert_eq!(run_end(&topics)["status"], "completed", "{}", dir.display());
+    let (messages, footer) = read_rrd(&dir.join("run.rrd"));
+    assert!(messages > 0 && footer, "{}: rrd incomplete", dir.display());
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
+            .unwrap_or_else(|e| panic!("{}: summary.json: {e}", dir.display()));
+    assert_eq!(summary["end"]["status"], "completed");
+    assert_eq!(summary["case"]["status"], "completed");
+}
+
+#[test]
+fn bad_names_are_refused_naming_the_field_before_any_folder_exists() {
+    let long_case = "c".repeat(101);
+    let long_study = "s".repeat(300);
+    let cases: [(String, Vec<String>, &str); 6] = [
+        ("../x".into(), vec!["a".into()], "study.name"),
+        ("/tmp/absolute".into(), vec!["a".into()], "study.name"),
+        ("a/b".into(), vec!["a".into()], "study.name"),
+        (long_study, vec!["a".into()], "study.name"),
+        ("ok".into(), vec![long_case], "case[0].name"),
+        (
+            "ok".into(),
+            vec!["a".into(), "../up".into()],
+            "case[1].name",
+        ),
+    ];
+    for (study, case_names, field) in cases {
+        let refs: Vec<&str> = case_names.iter().map(String::as_str).collect();
+        let text = study_text(&study, 0.01, &refs);
+        // the library refuses it when the file is read or its cases resolved
+        let error = StudyFile::from_toml(&text, "test")
+            .and_then(|f| f.cases().map(|_| ()))
+            .expect_err("refused");
+        assert!(
+            error.to_string().contains(field),
+            "{study:?}/{case_names:?}: {error} should name {field}"
+        );
+        // and the binary creates nothing, anywhere
+        let dir = temp_dir("names");
+        let file = write_study(&dir, &text);
+        let out = dir.join("out");
+        let output = Command::new(STUDY_BINARY)
+            .arg("--config")
+            .arg(&file)
+            .arg("--out")
+            .arg(&out)
+            .arg("--no-plots")
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        assert!(!output.status.success());
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(stderr.contains(field), "stderr names {field}: {stderr}");
+        assert!(!out.exists(), "{study:?}: created {}", out.display());
+        assert_eq!(tree(&dir), vec![PathBuf::from("study.toml")]);
+        assert!(!Path::new("/tmp/absolute").exists());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
+
+#[test]
+fn run_ids_are_allocated_exclusively_by_concurrent_threads() {
+    let root = temp_dir("ids");
+    std::fs::create_dir_all(root.join("s").join("run-0007")).unwrap();
+    let ids: Vec<String> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..16)
+            .map(|_| scope.spawn(|| RunDirectory::next_run_id(&root, "s").unwrap()))
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    let mut sorted = ids.clone();
+    sorted.sort();
+    sorted.dedup();
+    assert_eq!(sorted.len(), 16, "every thread its own id: {ids:?}");
+    // ids continue after the highest one present; each folder exists
+    assert_eq!(sorted[0], "run-0008");
+    assert_eq!(sorted[15], "run-0023");
+    for id in &sorted {
+        assert!(root.join("s").join(id).is_dir());
+    }
+    // a case folder is created exclusively: never reused
+    RunDirectory::create(&root.join("s"), "run-0008", "case").unwrap();
+    let again = RunDirectory::create(&root.join("s"), "run-0008", "case").unwrap_err();
+    assert!(again.to_string().contains("never reused"), "{again}");
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+fn concurrent_copies(copies: usize) {
+    let dir = temp_dir(&format!("concurrent{copies}"));
+    let cases = ["alpha", "beta"];
+    let file = write_study(&dir, &study_text("race", 0.05, &cases));
+    let out = dir.join("recordings");
+    let children: Vec<_> = (0..copies)
+        .map(|_| {
+            Command::new(STUDY_BINARY)
+                .arg("--config")
+                .arg(&file)
+                .arg("--out")
+                .arg(&out)
+                .arg("--no-plots")
+                .arg("--jobs")
+                .arg("2")
+                .stdout(Stdio::piped())
+                .stderr(Stdio::piped())
+                .spawn()
+                .unwrap()
+        })
+        .collect();
+    for child in children {
+        let output = child.wait_with_output().unwrap();
+        assert!(
+            output.status.success(),
+            "a copy failed: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    }
+    let mut runs: Vec<PathBuf> = std::fs::read_dir(out.join("race"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    runs.sort();
+    assert_eq!(runs.len(), copies, "one run per copy: {runs:?}");
+    for run in &runs {
+        for case in cases {
+            assert_case_complete(&run.join(case));
+        }
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(summary["cases"].as_array().unwrap().len(), cases.len());
+        assert_eq!(summary["errors"].as_array().unwrap().len(), 0);
+        assert_eq!(
+            summary["run_id"],
+            run.file_name().unwrap().to_str().unwrap()
+        );
+    }
+    // no temporary file is left behind
+    assert!(tree(&out)
+        .iter()
+        .all(|p| !p.to_string_lossy().contains(".tmp-")));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn two_concurrent_copies_of_a_study_each_get_their_own_run() {
+    concurrent_copies(2);
+}
+
+#[test]
+fn eight_concurrent_copies_of_a_study_each_get_their_own_run() {
+    concurrent_copies(8);
+}
+
+/// Waits until `path` holds at least `bytes` bytes (or the child ends).
+fn wait_for_size(child: &mut std::process::Child, path: &Path, bytes: u64) {
+    let start = Instant::now();
+    loop {
+        let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
+        if size >= bytes {
+            return;
+        }
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!(
+                "the run ended ({status}) before {} reached {bytes} bytes",
+                path.display()
+            );
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(300),
+            "{} stayed at {size} bytes",
+            path.display()
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// Messages the `mcap` crate's lenient stream reader (no end magic required) reads from a
+/// damaged file before it stops: what any reader could get without recovery.
+fn lenient_message_count(path: &Path) -> u64 {
+    let bytes = std::fs::read(path).unwrap();
+    let options = mcap::read::Options::IgnoreEndMagic.into();
+    let Ok(stream) = mcap::MessageStream::new_with_options(&bytes, options) else {
+        return 0;
+    };
+    stream.take_while(|m| m.is_ok()).count() as u64
+}
+
+#[test]
+fn after_kill_9_recover_makes_both_files_whole_up_to_the_last_chunk() {
+    let dir = temp_dir("kill");
+    // long enough that the kill comes mid-run
+    let file = write_study(&dir, &study_text("killed", 400.0, &["long"]));
+    let out = dir.join("recordings");
+    let mut child = Command::new(STUDY_BINARY)
+        .arg("--config")
+        .arg(&file)
+        .arg("--out")
+        .arg(&out)
+        .arg("--no-plots")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let case = out.join("killed").join("run-0001").join("long");
+    // a few MCAP chunks (1 MiB each before compression) and Rerun blocks on disk
+    wait_for_size(&mut child, &case.join("run.mcap"), 1_500_000);
+    wait_for_size(&mut child, &case.join("run.rrd"), 3_000_000);
+    child.kill().unwrap(); // SIGKILL
+    let status = child.wait().unwrap();
+    assert!(!status.success());
+
+    let mcap_path = case.join("run.mcap");
+    let rrd_path = case.join("run.rrd");
+    let before = std::fs::read(&mcap_path).unwrap();
+    assert!(
+        !matches!(mcap::Summary::read(&before), Ok(Some(_))),
+        "a killed writer leaves no summary (else this test proves nothing)"
+    );
+    let lenient = lenient_message_count(&mcap_path);
+    let (rrd_messages_before, rrd_footer_before) = read_rrd(&rrd_path);
+    assert!(!rrd_footer_before, "a killed writer leaves no .rrd footer");
+    assert!(!case.join("summary.json").exists());
+
+    let output = Command::new(WHIPSIM)
+        .arg("recover")
+        .arg(out.join("killed").join("run-0001"))
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "recover: {stdout}{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert_eq!(stdout.matches("repaired").count(), 2, "{stdout}");
+
+    // the standard readers open both files
+    let (topics, count) = read_mcap(&mcap_path);
+    let end = run_end(&topics);
+    assert_eq!(end["status"], "recovered");
+    // every message any reader could get from the damaged file is kept (+ the end record)
+    assert!(
+        count > lenient,
+        "{count} messages after, {lenient} readable before"
+    );
+    // the steps are there without a gap, from step 0 to the last one recovered
+    let energy: Vec<u32> = topics[schema::ENERGY_TOPIC].iter().map(|m| m.0).collect();
+    assert!(energy.len() > 100, "{} steps", energy.len());
+    assert!(energy.iter().enumerate().all(|(i, &s)| s as usize == i));
+    assert_eq!(end["steps"], *energy.last().unwrap() as u64);
+    let (rrd_messages, rrd_footer) = read_rrd(&rrd_path);
+    assert!(rrd_footer, "the repaired .rrd ends with its footer");
+    assert_eq!(
+        rrd_messages, rrd_messages_before,
+        "every readable message kept"
+    );
+    // the originals are kept; the case folder says what happened
+    assert!(case.join("run.mcap.damaged").exists() && case.join("run.rrd.damaged").exists());
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(case.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["end"]["status"], "recovered");
+    assert_eq!(summary["end"]["steps"], *energy.last().unwrap() as u64);
+
+    // a second recovery finds both files complete and leaves them alone
+    let again = Command::new(WHIPSIM)
+        .arg("recover")
+        .arg(&case)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&again.stdout);
+    assert!(again.status.success());
+    assert_eq!(stdout.matches("complete").count(), 2, "{stdout}");
+    if let Ok(keep) = std::env::var("WHIPSIM_TEST_KEEP") {
+        let keep = PathBuf::from(keep);
+        std::fs::create_dir_all(&keep).unwrap();
+        for f in ["run.mcap", "run.rrd", "run.mcap.damaged", "run.rrd.damaged"] {
+            std::fs::copy(case.join(f), keep.join(format!("killed-{f}"))).unwrap();
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_write_error_stops_the_run_naming_the_file_and_the_os_error() {
+    let dir = temp_dir("fsize");
+    let file = write_study(&dir, &study_text("limited", 400.0, &["long"]));
+    let out = dir.join("recordings");
+    // a real write error on a real file: the file-size limit (RLIMIT_FSIZE, 8 MiB) makes a
+    // write past it fail with EFBIG; SIGXFSZ is ignored so the process sees the error
+    let script = format!(
+        "trap '' XFSZ; ulimit -f 8192; exec '{STUDY_BINARY}' --config '{}' --out '{}' --no-plots",
+        file.display(),
+        out.display()
+    );
+    let started = Instant::now();
+    let output = Command::new("bash")
+        .arg("-c")
+        .arg(&script)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success(), "{stderr}");
+    // it stopped at once: far short of 400 s simulated (800 000 steps)
+    assert!(started.elapsed() < Duration::from_secs(300));
+    assert!(
+        stderr.contains("os error 27"),
+        "the OS error is named: {stderr}"
+    );
+    assert!(
+        stderr.contains("run.mcap") || stderr.contains("run.rrd"),
+        "the file is named: {stderr}"
+    );
+    assert!(
+        stderr.contains("stopped after step"),
+        "how far it got: {stderr}"
+    );
+    assert!(!stderr.contains("failed to start"), "{stderr}");
+    let case = out.join("limited").join("run-0001").join("long");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(case.join("summary.json")).unwrap()).unwrap();
+    assert_ne!(summary["case"]["status"], "completed");
+    // what was written is recoverable
+    let output = Command::new(WHIPSIM)
+        .arg("recover")
+        .arg(&case)
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let (topics, _) = read_mcap(&case.join("run.mcap"));
+    assert!(topics[schema::ENERGY_TOPIC].len() > 100);
+    let (messages, footer) = read_rrd(&case.join("run.rrd"));
+    assert!(messages > 0 && footer);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
