@@ -460,3 +460,65 @@ fn a_write_error_stops_the_run_naming_the_file_and_the_os_error() {
     assert!(messages > 0 && footer);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A real full disk: a 4 MiB tmpfs. Needs root (it mounts one), so it is run by hand:
+/// `cargo test --release --test recording_durable -- --ignored`.
+#[test]
+#[ignore = "needs root: mounts a 4 MiB tmpfs"]
+fn a_full_disk_stops_the_run_naming_the_file_and_the_os_error() {
+    let dir = temp_dir("full");
+    let file = write_study(&dir, &study_text("full", 400.0, &["long"]));
+    let disk = dir.join("disk");
+    std::fs::create_dir_all(&disk).unwrap();
+    let mounted = Command::new("mount")
+        .args(["-t", "tmpfs", "-o", "size=4m", "tmpfs"])
+        .arg(&disk)
+        .status()
+        .unwrap();
+    assert!(mounted.success(), "mount -t tmpfs failed (not root?)");
+    let output = Command::new(STUDY_BINARY)
+        .arg("--config")
+        .arg(&file)
+        .arg("--out")
+        .arg(&disk)
+        .arg("--no-plots")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+    let case = disk.join("full").join("run-0001").join("long");
+    let copy = dir.join("copy");
+    std::fs::create_dir_all(&copy).unwrap();
+    for f in ["run.mcap", "run.rrd", "config.toml"] {
+        std::fs::copy(case.join(f), copy.join(f)).unwrap();
+    }
+    let summary = std::fs::read_to_string(case.join("summary.json")).ok();
+    let unmounted = Command::new("umount").arg(&disk).status().unwrap();
+    assert!(unmounted.success());
+    assert!(!output.status.success());
+    assert!(stderr.contains("os error 28"), "{stderr}");
+    assert!(
+        stderr.contains("run.mcap") || stderr.contains("run.rrd"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("stopped after step"), "{stderr}");
+    assert!(!stderr.contains("failed to start"), "{stderr}");
+    // a summary that could be written is whole JSON, never empty
+    if let Some(text) = summary {
+        serde_json::from_str::<serde_json::Value>(&text).expect("summary.json is whole");
+    }
+    let output = Command::new(WHIPSIM)
+        .arg("recover")
+        .arg(&copy)
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let (topics, _) = read_mcap(&copy.join("run.mcap"));
+    assert!(topics[schema::ENERGY_TOPIC].len() > 100);
+    let (messages, footer) = read_rrd(&copy.join("run.rrd"));
+    assert!(messages > 0 && footer);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -815,7 +815,11 @@ impl Recorder {
         let mut first_error = None;
         if let Some(mut r) = self.sinks.rerun.take() {
             if let Err(e) = r.finish() {
-                first_error.get_or_insert(e);
+                let named = match &self.rrd_path {
+                    Some(path) => RecordingError::Rerun(format!("{}: {e}", path.display())),
+                    None => e,
+                };
+                first_error.get_or_insert(named);
             }
             drop(r); // the last handle: the stream writes its footer
         }

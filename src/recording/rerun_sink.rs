@@ -21,6 +21,9 @@ use std::sync::Arc;
 /// The Rerun application id of every whipsim recording (blueprints must match it).
 pub const APPLICATION_ID: &str = "whipsim";
 
+/// Longest wait for the `.rrd` file writer to write what is queued when a recording closes.
+const FILE_FLUSH_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(60);
+
 /// Timeline of simulation time.
 pub const TIME_TIMELINE: &str = "sim_time";
 /// Timeline of step indices.
@@ -706,9 +709,20 @@ impl RerunWriter {
             }
             return Ok(());
         }
+        // bounded: after a write error (a full disk) Rerun's file writer thread is gone and a
+        // flush queued behind the failed write is never answered; an unbounded wait would hang
         self.rec
-            .flush_blocking()
-            .map_err(|e| rerun_error("flush", e))
+            .flush_with_timeout(FILE_FLUSH_TIMEOUT)
+            .map_err(|e| {
+                rerun_error(
+                    "flush",
+                    format!(
+                        "{e} (the file writer did not finish within {} s: did a write fail, a \
+                         full disk?)",
+                        FILE_FLUSH_TIMEOUT.as_secs()
+                    ),
+                )
+            })
     }
 }
 
