@@ -1,6 +1,13 @@
 //! The study's own observer: collects the histories a study reports on (modal coordinates,
 //! bending moment amidships and its envelope, vertical velocities, bubble radius, energy per
-//! mechanism). Memory: a few doubles per step.
+//! mechanism).
+//!
+//! Memory is bounded, independent of the simulated time: every series holds at most
+//! [`MAX_HISTORY_SAMPLES`] samples. A run with more steps keeps every 2nd, then every 4th, …
+//! step ([`Histories::stride_steps`]): when the series are full, every other sample is dropped
+//! and the stride doubles. Every shipped study is far below the bound, so its samples (and the
+//! damping identified from them) are those of every step. Peaks and envelopes are tracked at
+//! every step whatever the stride, so they are exact.
 
 use crate::dof::{hull_dof, NodeDof};
 use crate::force::EnergyRole;
@@ -78,9 +85,17 @@ pub struct StationHistory {
     pub lateral_shear_force_n: Vec<f64>,
 }
 
+/// Most samples a history series holds (see the [module documentation](self)): 2¹⁵, which
+/// is 16 s simulated at Δt = 0.5 ms before any sample is dropped; about 10 MB for a dry hull's
+/// ~40 series.
+pub const MAX_HISTORY_SAMPLES: usize = 1 << 15;
+
 /// The histories of one run.
 #[derive(Debug, Clone, Default, serde::Serialize)]
 pub struct Histories {
+    /// Steps between two samples: 1 (every step) until a run exceeds [`MAX_HISTORY_SAMPLES`]
+    /// steps, then 2, 4, …
+    pub stride_steps: usize,
     /// Time, s.
     pub time_s: Vec<f64>,
     /// Modal coordinates, √kg·m, in the order of the projections.
@@ -109,6 +124,61 @@ pub struct Histories {
     pub energy_names: Vec<String>,
     /// Cumulative energy per series, J (`[series][step]`).
     pub energy_j: Vec<Vec<f64>>,
+    /// Peak |vertical bending moment| amidships over every step, N·m.
+    pub peak_midship_vertical_moment_nm: f64,
+    /// Peak |lateral bending moment| amidships over every step, N·m.
+    pub peak_midship_lateral_moment_nm: f64,
+    /// Peak |vertical velocity| at each of `velocity_nodes` over every step, m/s.
+    pub peak_vertical_velocity_m_per_s: Vec<f64>,
+}
+
+/// Keeps the samples at even indices.
+fn keep_even(v: &mut Vec<f64>) {
+    let mut i = 0usize;
+    v.retain(|_| {
+        let keep = i.is_multiple_of(2);
+        i += 1;
+        keep
+    });
+}
+
+impl Histories {
+    /// Every series indexed by sample (not the envelopes and peaks).
+    fn series_mut(&mut self) -> Vec<&mut Vec<f64>> {
+        let mut all: Vec<&mut Vec<f64>> = vec![
+            &mut self.time_s,
+            &mut self.midship_vertical_moment_nm,
+            &mut self.midship_lateral_moment_nm,
+            &mut self.bubble_radius_m,
+        ];
+        all.extend(self.modal.iter_mut());
+        all.extend(self.vertical_velocity_m_per_s.iter_mut());
+        all.extend(self.energy_j.iter_mut());
+        for s in &mut self.stations {
+            all.extend([
+                &mut s.vertical_displacement_m,
+                &mut s.vertical_velocity_m_per_s,
+                &mut s.vertical_acceleration_m_per_s2,
+                &mut s.vertical_bending_moment_nm,
+                &mut s.vertical_shear_force_n,
+                &mut s.lateral_displacement_m,
+                &mut s.lateral_velocity_m_per_s,
+                &mut s.lateral_acceleration_m_per_s2,
+                &mut s.lateral_bending_moment_nm,
+                &mut s.lateral_shear_force_n,
+            ]);
+        }
+        all
+    }
+
+    /// Drops every other sample and doubles the stride.
+    fn halve(&mut self) {
+        for series in self.series_mut() {
+            keep_even(series);
+            series.shrink_to(MAX_HISTORY_SAMPLES);
+        }
+        self.stride_steps *= 2;
+    }
 }
 
 /// Collects [`Histories`] during a run.
@@ -118,6 +188,10 @@ pub struct StudyProbe {
     midship: usize,
     bubble_scalar: Option<(usize, usize)>,
     energy_components: Vec<usize>,
+    /// Steps seen so far (step 0 included).
+    steps_seen: usize,
+    /// Most samples per series before the stride doubles.
+    capacity: usize,
     /// The histories so far.
     pub histories: Histories,
 }
@@ -131,6 +205,8 @@ impl StudyProbe {
     ) -> Self {
         let n = hull.node_count();
         let histories = Histories {
+            stride_steps: 1,
+            peak_vertical_velocity_m_per_s: vec![0.0; velocity_nodes.len()],
             modal: vec![Vec::new(); projections.len()],
             modal_names: projections.iter().map(|p| p.name.clone()).collect(),
             station_x_m: hull.node_x(),
@@ -154,27 +230,54 @@ impl StudyProbe {
             projections,
             bubble_scalar: None,
             energy_components: Vec::new(),
+            steps_seen: 0,
+            capacity: MAX_HISTORY_SAMPLES,
             histories,
         }
     }
 
+    /// The same probe holding at most `capacity` (≥ 2, even) samples per series.
+    pub fn with_capacity(mut self, capacity: usize) -> Self {
+        self.capacity = capacity.max(2) & !1;
+        self
+    }
+
     fn record(&mut self, e: &StepEvent) {
         let h = &mut self.histories;
-        h.time_s.push(e.time);
-        for (k, p) in self.projections.iter().enumerate() {
-            h.modal[k].push(p.project(e.x));
-        }
         let loads = self.hull.section_loads(e.x);
-        h.midship_vertical_moment_nm
-            .push(loads[self.midship].vertical_moment_nm);
-        h.midship_lateral_moment_nm
-            .push(loads[self.midship].lateral_moment_nm);
+        // at every step: the peaks and envelopes
+        let midship = &loads[self.midship];
+        h.peak_midship_vertical_moment_nm = h
+            .peak_midship_vertical_moment_nm
+            .max(midship.vertical_moment_nm.abs());
+        h.peak_midship_lateral_moment_nm = h
+            .peak_midship_lateral_moment_nm
+            .max(midship.lateral_moment_nm.abs());
         for (i, l) in loads.iter().enumerate() {
             h.vertical_moment_envelope_nm[i] =
                 h.vertical_moment_envelope_nm[i].max(l.vertical_moment_nm.abs());
             h.lateral_moment_envelope_nm[i] =
                 h.lateral_moment_envelope_nm[i].max(l.lateral_moment_nm.abs());
         }
+        for (k, &node) in h.velocity_nodes.iter().enumerate() {
+            let w = hull_dof(node, NodeDof::W);
+            h.peak_vertical_velocity_m_per_s[k] =
+                h.peak_vertical_velocity_m_per_s[k].max(e.v[w].abs());
+        }
+        // every stride-th step: the samples
+        let step = self.steps_seen;
+        self.steps_seen += 1;
+        if !step.is_multiple_of(h.stride_steps) {
+            return;
+        }
+        h.time_s.push(e.time);
+        for (k, p) in self.projections.iter().enumerate() {
+            h.modal[k].push(p.project(e.x));
+        }
+        h.midship_vertical_moment_nm
+            .push(loads[self.midship].vertical_moment_nm);
+        h.midship_lateral_moment_nm
+            .push(loads[self.midship].lateral_moment_nm);
         for (k, &node) in h.velocity_nodes.iter().enumerate() {
             let (w, v) = (hull_dof(node, NodeDof::W), hull_dof(node, NodeDof::V));
             h.vertical_velocity_m_per_s[k].push(e.v[w]);
@@ -203,6 +306,9 @@ impl StudyProbe {
         let input = e.energy.work_input_j;
         if let Some(last) = h.energy_j.last_mut() {
             last.push(input);
+        }
+        if h.time_s.len() >= self.capacity {
+            h.halve();
         }
     }
 }

@@ -328,7 +328,6 @@ pub fn run_case(
         .iter()
         .map(|(k, v)| (k.clone(), if given > 0.0 { 100.0 * v / given } else { 0.0 }))
         .collect();
-    let peak = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let (env_max, env_x) = histories
         .vertical_moment_envelope_nm
         .iter()
@@ -356,14 +355,14 @@ pub fn run_case(
         final_kinetic_j: e.kinetic_j,
         final_potential_j: e.potential_j,
         balance_error_relative: e.balance_error_relative,
-        peak_bending_moment_nm: peak(&histories.midship_vertical_moment_nm),
-        peak_lateral_bending_moment_nm: peak(&histories.midship_lateral_moment_nm),
+        peak_bending_moment_nm: histories.peak_midship_vertical_moment_nm,
+        peak_lateral_bending_moment_nm: histories.peak_midship_lateral_moment_nm,
         peak_envelope_moment_nm: (env_max, env_x),
         peak_vertical_velocity_m_per_s: histories
             .velocity_nodes
             .iter()
-            .zip(&histories.vertical_velocity_m_per_s)
-            .map(|(&n, v)| (hull.node_x()[n], peak(v)))
+            .zip(&histories.peak_vertical_velocity_m_per_s)
+            .map(|(&n, &v)| (hull.node_x()[n], v))
             .collect(),
         notes,
         recording_dir,
