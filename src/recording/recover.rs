@@ -83,11 +83,13 @@ pub fn recover(path: &Path) -> Result<Vec<RecoveredFile>, RecordingError> {
     collect_recordings(path, 0, &mut files)?;
     files.sort();
     if files.is_empty() {
-        return Err(RecordingError::InvalidSetting {
-            field: "RUN_DIR",
-            value: path.display().to_string(),
-            reason: "holds no .mcap or .rrd file".into(),
-        });
+        return Err(RecordingError::InvalidSetting(
+            crate::error::InvalidField::new(
+                "RUN_DIR",
+                path.display().to_string(),
+                "holds no .mcap or .rrd file",
+            ),
+        ));
     }
     let mut done = Vec::new();
     for file in &files {
@@ -101,11 +103,13 @@ fn recover_file(path: &Path) -> Result<RecoveredFile, RecordingError> {
     match path.extension().and_then(|e| e.to_str()) {
         Some("mcap") => recover_mcap(path),
         Some("rrd") => recover_rrd(path),
-        _ => Err(RecordingError::InvalidSetting {
-            field: "RUN_DIR",
-            value: path.display().to_string(),
-            reason: "not a .mcap or .rrd file".into(),
-        }),
+        _ => Err(RecordingError::InvalidSetting(
+            crate::error::InvalidField::new(
+                "RUN_DIR",
+                path.display().to_string(),
+                "not a .mcap or .rrd file",
+            ),
+        )),
     }
 }
 

@@ -2,6 +2,7 @@
 //! configuration `config.toml` and `summary.json`.
 
 use super::RecordingError;
+use crate::error::InvalidField;
 use std::path::{Path, PathBuf};
 
 /// Refuses names that are not a plain directory name (letters, digits, `.`, `_`, `-`; not
@@ -11,11 +12,11 @@ pub fn check_name(field: &'static str, value: &str) -> Result<(), RecordingError
         .chars()
         .all(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-'));
     if value.is_empty() || value.len() > 100 || value.starts_with('.') || !ok_chars {
-        return Err(RecordingError::InvalidSetting {
+        return Err(RecordingError::InvalidSetting(InvalidField::new(
             field,
-            value: value.to_string(),
-            reason: "must be 1–100 letters, digits, `.`, `_` or `-`, not starting with `.`".into(),
-        });
+            value,
+            "must be 1–100 letters, digits, `.`, `_` or `-`, not starting with `.`",
+        )));
     }
     Ok(())
 }
@@ -51,14 +52,16 @@ impl RunDirectory {
         match std::fs::create_dir(&path) {
             Ok(()) => {}
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
-                return Err(RecordingError::InvalidSetting {
-                    field: "run_id",
-                    value: run_id.to_string(),
-                    reason: format!(
-                        "{} already exists (a run folder is never reused)",
-                        path.display()
+                return Err(RecordingError::InvalidSetting(
+                    crate::error::InvalidField::new(
+                        "run_id",
+                        run_id.to_string(),
+                        format!(
+                            "{} already exists (a run folder is never reused)",
+                            path.display()
+                        ),
                     ),
-                });
+                ));
             }
             Err(e) => return Err(RecordingError::Io { path, source: e }),
         }
@@ -107,14 +110,16 @@ impl RunDirectory {
                 Err(e) => return Err(RecordingError::Io { path, source: e }),
             }
         }
-        Err(RecordingError::InvalidSetting {
-            field: "study",
-            value: study.to_string(),
-            reason: format!(
-                "no free run id after {MAX_ALLOCATION_ATTEMPTS} attempts in {}",
-                dir.display()
+        Err(RecordingError::InvalidSetting(
+            crate::error::InvalidField::new(
+                "study",
+                study.to_string(),
+                format!(
+                    "no free run id after {MAX_ALLOCATION_ATTEMPTS} attempts in {}",
+                    dir.display()
+                ),
             ),
-        })
+        ))
     }
 
     /// `run.rrd`.
