@@ -18,9 +18,8 @@ use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
 /// Batches queued between the recorder and the writer thread.
@@ -86,13 +85,12 @@ impl ChannelSpec {
         let mut metadata = BTreeMap::new();
         metadata.insert(
             "description".to_string(),
-            "JSON {status, description, steps, time_s}: how the run ended (the last message)"
-                .to_string(),
+            schema::RUN_END_DESCRIPTION.to_string(),
         );
         Self {
             topic: schema::RUN_END_TOPIC.to_string(),
-            schema_name: "std_msgs/msg/String".to_string(),
-            definition: "string data\n".to_string(),
+            schema_name: schema::RUN_END_SCHEMA_NAME.to_string(),
+            definition: schema::RUN_END_DEFINITION.to_string(),
             metadata,
             layout: Layout::default(),
         }
@@ -207,10 +205,25 @@ pub struct McapSink {
     batch_values: usize,
     spare: Option<Receiver<Vec<f64>>>,
     worker: Option<JoinHandle<Result<u64, String>>>,
-    failed: Arc<AtomicBool>,
+    /// The writer thread's first error (the OS error of a failed write, with the file's path
+    /// added by the caller), set at once so the run stops at the next batch.
+    failure: Arc<Mutex<Option<String>>>,
     /// Index of the `/run/end` channel (after the plan's).
     run_end: usize,
     statistics: Option<McapStatistics>,
+}
+
+/// An error and its sources, `outer: inner: …` (the MCAP crate's I/O error hides the OS error
+/// in its source).
+fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        text.push_str(": ");
+        text.push_str(&s.to_string());
+        source = s.source();
+    }
+    text
 }
 
 fn mcap_error(path: &Path, e: impl std::fmt::Display) -> RecordingError {
@@ -233,7 +246,7 @@ impl McapSink {
             .profile("ros2")
             .library(format!("whipsim {}", env!("CARGO_PKG_VERSION")))
             .create(BufWriter::with_capacity(1 << 20, file))
-            .map_err(|e| mcap_error(path, e))?;
+            .map_err(|e| mcap_error(path, error_chain(&e)))?;
         Ok(Self {
             path: path.to_path_buf(),
             settings,
@@ -243,7 +256,7 @@ impl McapSink {
             batch_values: 0,
             spare: None,
             worker: None,
-            failed: Arc::new(AtomicBool::new(false)),
+            failure: Arc::new(Mutex::new(None)),
             run_end: 0,
             statistics: None,
         })
@@ -263,7 +276,7 @@ impl McapSink {
         specs.push(ChannelSpec::run_end());
         let (sender, receiver) = sync_channel::<Vec<Command>>(QUEUE_LENGTH);
         let (spare_sender, spare_receiver) = sync_channel::<Vec<f64>>(SPARE_BUFFERS);
-        let failed = self.failed.clone();
+        let failure = self.failure.clone();
         let mut worker = Worker {
             writer,
             ids: vec![None; specs.len()],
@@ -281,8 +294,9 @@ impl McapSink {
                         continue; // drain so the recorder never blocks
                     }
                     if let Err(e) = worker.handle(command) {
-                        failed.store(true, Ordering::Relaxed);
-                        first_error = Some(e.to_string());
+                        let text = error_chain(&e);
+                        *failure.lock().unwrap_or_else(|p| p.into_inner()) = Some(text.clone());
+                        first_error = Some(text);
                     }
                 }
                 // the queue closed: finish the file
@@ -290,7 +304,7 @@ impl McapSink {
                     .writer
                     .finish()
                     .map(|_| ())
-                    .map_err(|e| e.to_string());
+                    .map_err(|e| error_chain(&e));
                 let flushed = worker
                     .writer
                     .into_inner()
@@ -322,11 +336,13 @@ impl McapSink {
         if self.batch.is_empty() {
             return Ok(());
         }
-        if self.failed.load(Ordering::Relaxed) {
-            return Err(RecordingError::Mcap(format!(
-                "{}: the writer failed (details when the file is closed)",
-                self.path.display()
-            )));
+        let failure = self
+            .failure
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .clone();
+        if let Some(e) = failure {
+            return Err(mcap_error(&self.path, e));
         }
         let sender = self.sender.as_ref().ok_or_else(|| {
             RecordingError::Mcap(format!("{}: already closed", self.path.display()))
@@ -363,7 +379,9 @@ impl McapSink {
         };
         if let Some(w) = self.setup.as_mut() {
             let path = self.path.clone();
-            return w.write_metadata(&record).map_err(|e| mcap_error(&path, e));
+            return w
+                .write_metadata(&record)
+                .map_err(|e| mcap_error(&path, error_chain(&e)));
         }
         self.send(Command::Metadata(record), 0)
     }
@@ -417,7 +435,7 @@ impl Sink for McapSink {
                 media_type: "application/toml".to_string(),
                 data: std::borrow::Cow::Borrowed(bytes),
             })
-            .map_err(|e| mcap_error(&path, e))?;
+            .map_err(|e| mcap_error(&path, error_chain(&e)))?;
         }
         self.start_worker(plan.channels.iter().map(ChannelSpec::of).collect())
     }

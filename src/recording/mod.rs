@@ -15,6 +15,7 @@
 //! - Durable: a failed, interrupted or panicking run leaves files the official readers open,
 //!   ending with a record of how the run ended. [`install_interrupt_handler`] wires Ctrl-C to
 //!   [`crate::solver::Analysis::stop_flag`].
+//! - [`recover`] repairs the files of a run that did not close them (`kill -9`, full disk).
 //! - [`replay`] turns an MCAP file back into a `.rrd`; [`compare`] sets two runs side by side.
 //!
 //! Only this module names `rerun`, `mcap` and `indicatif`.
@@ -32,6 +33,7 @@ pub mod message;
 pub mod plan;
 mod progress;
 mod recorder;
+pub mod recover;
 pub mod replay;
 mod rerun_newton;
 mod rerun_scene;
@@ -57,7 +59,7 @@ pub use progress::ProgressObserver;
 pub use recorder::{Recorder, RecordingStatistics};
 pub use rerun_sink::RerunSink;
 pub use rerun_stream::{APPLICATION_ID, ITERATION_TIMELINE, STEP_TIMELINE, TIME_TIMELINE};
-pub use run_dir::{check_name, RunDirectory};
+pub use run_dir::{check_name, write_atomically, write_json_atomically, RunDirectory};
 pub use sampler::IterationRecord;
 pub use scene::{Scene, SceneCharge, SceneDevice};
 pub use series::{write_series_rrd, Series};

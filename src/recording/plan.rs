@@ -518,7 +518,7 @@ fn energy_channel(system: &System) -> Channel {
     }
     Channel {
         key: ChannelKey::Energy,
-        topic: "/energy".into(),
+        topic: super::schema::ENERGY_TOPIC.into(),
         message: MessageDef {
             type_name: "EnergyLedger".into(),
             doc: "The energy ledger (src/energy.rs) at each recorded step: totals, then per component `<model>_<component>` the energy dissipated, put in, stored and the work absorbed.".into(),

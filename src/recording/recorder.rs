@@ -298,6 +298,16 @@ impl Recorder {
             }
         }
         self.end = Some(end);
+        if let Some(r) = self.sinks.rerun.as_mut() {
+            if let Err(e) = r.finish() {
+                // the error names the file
+                let named = match &self.rrd_path {
+                    Some(path) => RecordingError::Rerun(format!("{}: {e}", path.display())),
+                    None => e,
+                };
+                first_error.get_or_insert(named);
+            }
+        }
         for sink in self.sinks.all() {
             if let Err(e) = sink.finish() {
                 first_error.get_or_insert(e);

@@ -15,6 +15,16 @@
 /// Topic of the final record (`std_msgs/msg/String`, JSON `{status, description, steps,
 /// time_s}`).
 pub const RUN_END_TOPIC: &str = "/run/end";
+/// Schema name of `/run/end`.
+pub const RUN_END_SCHEMA_NAME: &str = "std_msgs/msg/String";
+/// Schema (`ros2msg`) of `/run/end`.
+pub const RUN_END_DEFINITION: &str = "string data\n";
+/// Channel description of `/run/end`.
+pub const RUN_END_DESCRIPTION: &str =
+    "JSON {status, description, steps, time_s}: how the run ended (the last message)";
+
+/// Topic of the energy ledger, one message per recorded step (its `sequence` is the step).
+pub const ENERGY_TOPIC: &str = "/energy";
 
 /// Channel metadata key holding the plan's channel as JSON.
 pub const CHANNEL_METADATA: &str = "whipsim.channel";

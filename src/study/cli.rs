@@ -234,8 +234,9 @@ pub fn run_study_file(args: &StudyArgs, file: &StudyFile) -> anyhow::Result<()> 
         "cases": ok.iter().map(|o| &o.summary).collect::<Vec<_>>(),
         "errors": errors,
     });
-    write_json(&dir.join("summary.json"), &summary)?;
-    if options.plots {
+    // written before anything is printed, reported after the table: the cases ran either way
+    let written = write_json(&dir.join("summary.json"), &summary);
+    if options.plots && written.is_ok() {
         if let Err(e) = super::figures::write_figures(&dir, &file.study.name, &ok) {
             eprintln!("warning: plots not written: {e}");
         }
@@ -275,7 +276,22 @@ pub fn run_study_file(args: &StudyArgs, file: &StudyFile) -> anyhow::Result<()> 
                 );
             }
         }
-        println!("summary: {}", dir.join("summary.json").display());
+        if written.is_ok() {
+            println!("summary: {}", dir.join("summary.json").display());
+        }
+    }
+    if let Err(e) = written {
+        report_failures(&ok, &errors);
+        anyhow::bail!(
+            "the study summary could not be written: {e}; the cases ran (table above{}), \
+             their folders are under {}",
+            if errors.is_empty() {
+                ""
+            } else {
+                ", errors above"
+            },
+            dir.display()
+        );
     }
     exit_if_failed(&ok, &errors);
     Ok(())
@@ -284,28 +300,39 @@ pub fn run_study_file(args: &StudyArgs, file: &StudyFile) -> anyhow::Result<()> 
 /// Prints one line per case that failed to start or did not complete and ends the program
 /// with status 1 (no backtrace: a failed case is a result, not a crash).
 pub(crate) fn exit_if_failed(ok: &[&CaseOutcome], errors: &[String]) {
-    for e in errors {
-        eprintln!("error: {e}");
-    }
-    let failed: Vec<&CaseOutcome> = ok
-        .iter()
-        .copied()
-        .filter(|o| o.summary.failure.is_some())
-        .collect();
-    for o in &failed {
-        if let Some(f) = &o.summary.failure {
-            eprintln!("error: {}", f.line(&o.summary.name));
-        }
-    }
-    if errors.is_empty() && failed.is_empty() {
+    let failed = report_failures(ok, errors);
+    if errors.is_empty() && failed == 0 {
         return;
     }
     eprintln!(
         "error: {} of {} case(s) did not complete",
-        errors.len() + failed.len(),
+        errors.len() + failed,
         errors.len() + ok.len()
     );
     use std::io::Write;
     std::io::stdout().flush().ok();
     std::process::exit(1);
+}
+
+/// Prints one line per case that failed to start, did not complete, or ran but whose summary
+/// could not be written; returns how many cases ran and did not end well.
+pub(crate) fn report_failures(ok: &[&CaseOutcome], errors: &[String]) -> usize {
+    for e in errors {
+        eprintln!("error: {e}");
+    }
+    let mut failed = 0;
+    for o in ok {
+        if let Some(f) = &o.summary.failure {
+            eprintln!("error: {}", f.line(&o.summary.name));
+            failed += 1;
+        } else if o.summary.status != "completed" {
+            // the run completed but its summary is not on disk (`summary_not_written`)
+            eprintln!(
+                "error: case {} {}: {}",
+                o.summary.name, o.summary.status, o.summary.message
+            );
+            failed += 1;
+        }
+    }
+    failed
 }

@@ -163,6 +163,8 @@ impl FileKind {
 pub fn run_config_study(text: &str, source_name: &str) -> anyhow::Result<StudyFile> {
     let config = RunConfig::from_toml(text, source_name)?;
     config.validate()?;
+    // the config's name names the study folder: checked before any folder exists
+    super::config::check_folder_name("name", &config.name)?;
     let mut base: toml::Table = text
         .parse()
         .map_err(|e| anyhow::anyhow!("{source_name}: {e}"))?;

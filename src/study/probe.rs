@@ -1,7 +1,14 @@
 //! The study's reductions: a recording sink that collects the histories a study reports on
 //! (modal coordinates, bending moment amidships and its envelope, motion and loads at the
 //! gauge stations, bubble radius, energy per mechanism) from the channel plan's values, so
-//! nothing is computed twice. Memory: a few doubles per step.
+//! nothing is computed twice.
+//!
+//! Memory is bounded, independent of the simulated time: every series holds at most
+//! [`MAX_HISTORY_SAMPLES`] samples. A run with more steps keeps every 2nd, then every 4th, …
+//! step ([`Histories::stride_steps`]): when the series are full, every other sample is dropped
+//! and the stride doubles. Every shipped study is far below the bound, so its samples (and the
+//! damping identified from them) are those of every step. Peaks and envelopes are tracked at
+//! every step whatever the stride, so they are exact.
 
 use crate::hull::Hull;
 use crate::recording::plan::BUBBLE_RADIUS;
@@ -40,9 +47,17 @@ pub struct StationHistory {
     pub lateral_shear_force_n: Vec<f64>,
 }
 
+/// Most samples a history series holds (see the [module documentation](self)): 2¹⁵, which
+/// is 16 s simulated at Δt = 0.5 ms before any sample is dropped; about 10 MB for a dry hull's
+/// ~40 series.
+pub const MAX_HISTORY_SAMPLES: usize = 1 << 15;
+
 /// The histories of one run.
 #[derive(Debug, Clone, Default, serde::Serialize)]
 pub struct Histories {
+    /// Steps between two samples: 1 (every step) until a run exceeds [`MAX_HISTORY_SAMPLES`]
+    /// steps, then 2, 4, …
+    pub stride_steps: usize,
     /// Time, s.
     pub time_s: Vec<f64>,
     /// Modal coordinates, √kg·m, in the order of the projections.
@@ -73,6 +88,61 @@ pub struct Histories {
     pub energy_names: Vec<String>,
     /// Cumulative energy per series, J (`[series][step]`).
     pub energy_j: Vec<Vec<f64>>,
+    /// Peak |vertical bending moment| amidships over every step, N·m.
+    pub peak_midship_vertical_moment_nm: f64,
+    /// Peak |lateral bending moment| amidships over every step, N·m.
+    pub peak_midship_lateral_moment_nm: f64,
+    /// Peak |vertical velocity| at each of `velocity_nodes` over every step, m/s.
+    pub peak_vertical_velocity_m_per_s: Vec<f64>,
+}
+
+/// Keeps the samples at even indices.
+fn keep_even(v: &mut Vec<f64>) {
+    let mut i = 0usize;
+    v.retain(|_| {
+        let keep = i.is_multiple_of(2);
+        i += 1;
+        keep
+    });
+}
+
+impl Histories {
+    /// Every series indexed by sample (not the envelopes and peaks).
+    fn series_mut(&mut self) -> Vec<&mut Vec<f64>> {
+        let mut all: Vec<&mut Vec<f64>> = vec![
+            &mut self.time_s,
+            &mut self.midship_vertical_moment_nm,
+            &mut self.midship_lateral_moment_nm,
+            &mut self.bubble_radius_m,
+        ];
+        all.extend(self.modal.iter_mut());
+        all.extend(self.vertical_velocity_m_per_s.iter_mut());
+        all.extend(self.energy_j.iter_mut());
+        for s in &mut self.stations {
+            all.extend([
+                &mut s.vertical_displacement_m,
+                &mut s.vertical_velocity_m_per_s,
+                &mut s.vertical_acceleration_m_per_s2,
+                &mut s.vertical_bending_moment_nm,
+                &mut s.vertical_shear_force_n,
+                &mut s.lateral_displacement_m,
+                &mut s.lateral_velocity_m_per_s,
+                &mut s.lateral_acceleration_m_per_s2,
+                &mut s.lateral_bending_moment_nm,
+                &mut s.lateral_shear_force_n,
+            ]);
+        }
+        all
+    }
+
+    /// Drops every other sample and doubles the stride.
+    fn halve(&mut self) {
+        for series in self.series_mut() {
+            keep_even(series);
+            series.shrink_to(MAX_HISTORY_SAMPLES);
+        }
+        self.stride_steps *= 2;
+    }
 }
 
 /// Where the probe finds its values in the channel plan.
@@ -97,6 +167,12 @@ pub struct StudyProbe {
     sources: Vec<Source>,
     dissipated: Vec<usize>,
     histories: Arc<Mutex<Histories>>,
+    /// Steps seen so far (step 0 included).
+    steps_seen: usize,
+    /// Whether the current step's values are kept (every `stride_steps`-th step).
+    sampling: bool,
+    /// Most samples per series before the stride doubles.
+    capacity: usize,
 }
 
 impl StudyProbe {
@@ -105,6 +181,8 @@ impl StudyProbe {
     pub fn new(hull: &Hull, modal_names: Vec<String>, velocity_nodes: Vec<usize>) -> Self {
         let n = hull.node_count();
         let mut histories = Histories {
+            stride_steps: 1,
+            peak_vertical_velocity_m_per_s: vec![0.0; velocity_nodes.len()],
             modal: vec![Vec::new(); modal_names.len()],
             modal_names,
             station_x_m: hull.node_x(),
@@ -131,7 +209,16 @@ impl StudyProbe {
             sources: Vec::new(),
             dissipated: Vec::new(),
             histories: Arc::new(Mutex::new(histories)),
+            steps_seen: 0,
+            sampling: true,
+            capacity: MAX_HISTORY_SAMPLES,
         }
+    }
+
+    /// The same probe holding at most `capacity` (≥ 2, even) samples per series.
+    pub fn with_capacity(mut self, capacity: usize) -> Self {
+        self.capacity = capacity.max(2) & !1;
+        self
     }
 
     /// The histories, filled as the run goes.
@@ -203,6 +290,8 @@ impl Sink for StudyProbe {
         let mut guard = self.histories.lock().unwrap_or_else(|p| p.into_inner());
         let h = &mut *guard;
         let at = |k: usize| values.get(k).copied().unwrap_or(f64::NAN);
+        // peaks and envelopes at every step, samples at every stride-th step
+        let sampling = self.sampling;
         match self
             .sources
             .get(channel)
@@ -210,6 +299,7 @@ impl Sink for StudyProbe {
             .unwrap_or(Source::Ignored)
         {
             Source::Ignored => {}
+            Source::Modal if !sampling => {}
             Source::Modal => {
                 for (k, q) in h.modal.iter_mut().enumerate() {
                     q.push(at(2 * k));
@@ -220,18 +310,26 @@ impl Sink for StudyProbe {
                 let load = |q: usize, i: usize| at(q * s + i);
                 let (a, b, w) = self.midship;
                 if b < s {
-                    h.midship_vertical_moment_nm.push(
-                        (1.0 - w) * load(VERTICAL_MOMENT, a) + w * load(VERTICAL_MOMENT, b),
-                    );
-                    h.midship_lateral_moment_nm.push(
-                        (1.0 - w) * load(LATERAL_MOMENT, a) + w * load(LATERAL_MOMENT, b),
-                    );
+                    let vertical =
+                        (1.0 - w) * load(VERTICAL_MOMENT, a) + w * load(VERTICAL_MOMENT, b);
+                    let lateral = (1.0 - w) * load(LATERAL_MOMENT, a) + w * load(LATERAL_MOMENT, b);
+                    h.peak_midship_vertical_moment_nm =
+                        h.peak_midship_vertical_moment_nm.max(vertical.abs());
+                    h.peak_midship_lateral_moment_nm =
+                        h.peak_midship_lateral_moment_nm.max(lateral.abs());
+                    if sampling {
+                        h.midship_vertical_moment_nm.push(vertical);
+                        h.midship_lateral_moment_nm.push(lateral);
+                    }
                 }
                 for i in 0..s.min(h.vertical_moment_envelope_nm.len()) {
                     h.vertical_moment_envelope_nm[i] =
                         h.vertical_moment_envelope_nm[i].max(load(VERTICAL_MOMENT, i).abs());
                     h.lateral_moment_envelope_nm[i] =
                         h.lateral_moment_envelope_nm[i].max(load(LATERAL_MOMENT, i).abs());
+                }
+                if !sampling {
+                    return Ok(());
                 }
                 for station in &mut h.stations {
                     let i = station.node;
@@ -250,6 +348,14 @@ impl Sink for StudyProbe {
                 let n = self.nodes;
                 for (k, station) in h.stations.iter_mut().enumerate() {
                     let (v, w) = (at(n + station.node), at(2 * n + station.node));
+                    if quantity == StateQuantity::Velocity {
+                        if let Some(peak) = h.peak_vertical_velocity_m_per_s.get_mut(k) {
+                            *peak = peak.max(w.abs());
+                        }
+                    }
+                    if !sampling {
+                        continue;
+                    }
                     match quantity {
                         StateQuantity::Displacement => {
                             station.vertical_displacement_m.push(w);
@@ -267,6 +373,7 @@ impl Sink for StudyProbe {
                     }
                 }
             }
+            Source::Bubble | Source::Energy if !sampling => {}
             Source::Bubble => h.bubble_radius_m.push(at(BUBBLE_RADIUS)),
             Source::Energy => {
                 h.time_s.push(index.time_s);
@@ -278,6 +385,16 @@ impl Sink for StudyProbe {
                 }
             }
         }
+        Ok(())
+    }
+
+    fn end_step(&mut self, _index: &TimeIndex) -> Result<(), RecordingError> {
+        let mut h = self.histories.lock().unwrap_or_else(|p| p.into_inner());
+        self.steps_seen += 1;
+        if h.time_s.len() >= self.capacity {
+            h.halve();
+        }
+        self.sampling = self.steps_seen.is_multiple_of(h.stride_steps.max(1));
         Ok(())
     }
 }
