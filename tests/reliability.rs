@@ -178,11 +178,8 @@ fn names_that_cannot_name_a_folder_are_refused_with_their_field() {
                 .replace("name = \"base\"\n", "")
         )
     };
-    let parse = |text: &str| {
-        whipsim::study::StudyFile::from_toml(text, "s.toml")
-            .expect("parses")
-            .cases()
-    };
+    // the study name is refused as the file is read, a case name as the cases resolve
+    let parse = |text: &str| whipsim::study::StudyFile::from_toml(text, "s.toml")?.cases();
     assert!(parse(&study("s", "ok")).is_ok());
     let e = parse(&study("s", &"c".repeat(101))).expect_err("101 characters");
     assert_eq!(

@@ -24,6 +24,9 @@ use rerun::external::arrow::array::{ArrayRef, Float64Array};
 use rerun::{RecordingStream, SerializedComponentBatch, TimeColumn};
 use std::sync::Arc;
 
+/// Longest wait for the `.rrd` file writer to write what is queued when a recording closes.
+const FILE_FLUSH_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(60);
+
 #[derive(Debug)]
 struct EntityColumn {
     path: String,
@@ -483,9 +486,20 @@ impl Sink for RerunSink {
             }
             return Ok(());
         }
+        // bounded: after a write error (a full disk) Rerun's file writer thread is gone and a
+        // flush queued behind the failed write is never answered; an unbounded wait would hang
         self.rec
-            .flush_blocking()
-            .map_err(|e| rerun_error("flush", e))
+            .flush_with_timeout(FILE_FLUSH_TIMEOUT)
+            .map_err(|e| {
+                rerun_error(
+                    "flush",
+                    format!(
+                        "{e} (the file writer did not finish within {} s: did a write fail, a \
+                         full disk?)",
+                        FILE_FLUSH_TIMEOUT.as_secs()
+                    ),
+                )
+            })
     }
 }
 

@@ -29,6 +29,8 @@ pub fn budget_run(
 ) -> anyhow::Result<()> {
     let budget: BudgetFile =
         toml::from_str(text).map_err(|e| anyhow::anyhow!("damping budget file: {e}"))?;
+    // before any folder exists
+    super::config::check_folder_name("name", &budget.name)?;
     let run = &args.run;
     if !run.cases.is_empty() {
         anyhow::bail!(
@@ -69,7 +71,6 @@ pub fn budget_run(
     }
     let refs: Vec<&CaseOutcome> = all.iter().collect();
     let run_id = if options.recording.is_some() {
-        std::fs::create_dir_all(options.root.join(&budget.name))?;
         crate::recording::RunDirectory::next_run_id(&options.root, &budget.name)?
     } else {
         "unrecorded".into()

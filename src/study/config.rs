@@ -20,9 +20,6 @@ use crate::config::RunConfig;
 use crate::error::{ConfigError, InvalidField};
 use crate::scenario::SetupError;
 
-/// Longest study or case name, characters (each names a folder of the recordings).
-pub const MAX_NAME_CHARS: usize = 100;
-
 /// `[study]`.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -102,6 +99,44 @@ impl Case {
     }
 }
 
+/// Longest study or case name, characters (each becomes a folder name).
+pub const MAX_NAME_CHARS: usize = 100;
+
+/// Refuses a name that is not a plain folder name: 1–[`MAX_NAME_CHARS`] letters, digits, `.`,
+/// `_` or `-`, not starting with `.` (so no separator, no `..`, no absolute path).
+pub fn check_folder_name(field: &str, name: &str) -> Result<(), ConfigError> {
+    let count = name.chars().count();
+    if count == 0 {
+        return Err(ConfigError::invalid(field, "\"\"", "must not be empty"));
+    }
+    if count > MAX_NAME_CHARS {
+        let shown: String = name.chars().take(40).collect();
+        return Err(ConfigError::invalid(
+            field,
+            format!("\"{shown}…\" ({count} characters)"),
+            format!("at most {MAX_NAME_CHARS} characters (it becomes a folder name)"),
+        ));
+    }
+    if name.contains('/') || name.contains('\\') || name.starts_with('.') {
+        return Err(ConfigError::invalid(
+            field,
+            format!("{name:?}"),
+            "must be a plain folder name: no `/` or `\\`, not starting with `.` (no `..`, no absolute path)",
+        ));
+    }
+    if !name
+        .chars()
+        .all(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-'))
+    {
+        return Err(ConfigError::invalid(
+            field,
+            format!("{name:?}"),
+            "use letters, digits, `.`, `_` and `-` only (it becomes a folder name)",
+        ));
+    }
+    Ok(())
+}
+
 /// Deep-merges `overrides` into `base`: tables merge key by key, other values replace.
 pub fn merge(base: &mut toml::Table, overrides: &toml::Table) {
     for (key, value) in overrides {
@@ -115,12 +150,14 @@ pub fn merge(base: &mut toml::Table, overrides: &toml::Table) {
 }
 
 impl StudyFile {
-    /// Parses a study file.
+    /// Parses a study file and checks its name (it becomes a folder name).
     pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ConfigError> {
-        toml::from_str(text).map_err(|e| ConfigError::Parse {
+        let file: Self = toml::from_str(text).map_err(|e| ConfigError::Parse {
             source_name: source_name.to_string(),
             message: e.to_string(),
-        })
+        })?;
+        check_folder_name("study.name", &file.study.name)?;
+        Ok(file)
     }
 
     /// Resolves every case into a run config (validated as a config).
@@ -134,49 +171,23 @@ impl StudyFile {
         } else {
             self.case.clone()
         };
-        let study = &self.study.name;
-        let study_ok = !study.is_empty()
-            && study.len() <= MAX_NAME_CHARS
-            && !study.starts_with('.')
-            && study
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-'));
-        if !study_ok {
-            return Err(ConfigError::invalid(
-                "study.name",
-                if study.len() > 40 {
-                    format!(
-                        "{}… ({} characters)",
-                        &study[..study.floor_char_boundary(40)],
-                        study.len()
-                    )
-                } else {
-                    study.clone()
-                },
-                format!(
-                    "use 1–{MAX_NAME_CHARS} letters, digits, `.`, `_` and `-`, not starting \
-                     with `.` (it names the recordings folder)"
-                ),
-            ));
-        }
+        // the study name was checked by `from_toml` (check_folder_name)
         let mut names = std::collections::HashSet::new();
         specs
             .iter()
             .enumerate()
             .map(|(i, spec)| {
-                let ok = !spec.name.is_empty()
-                    && spec.name.len() <= MAX_NAME_CHARS
-                    && spec
-                        .name
-                        .chars()
-                        .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
-                if !ok {
+                check_folder_name(&format!("case[{i}].name"), &spec.name)?;
+                // the recording is named `<study>-<case>`
+                let recording_name =
+                    self.study.name.chars().count() + 1 + spec.name.chars().count();
+                if recording_name > MAX_NAME_CHARS {
                     return Err(ConfigError::invalid(
                         format!("case[{i}].name"),
                         &spec.name,
                         format!(
-                            "use 1–{MAX_NAME_CHARS} letters, digits, `_` and `-` (it names a \
-                             folder)"
+                            "with study.name it names the recording `<study>-<case>` of \
+                             {recording_name} characters, at most {MAX_NAME_CHARS}: shorten either"
                         ),
                     ));
                 }

@@ -391,6 +391,23 @@ pub fn run_case(
             }
         })
         .collect();
+    let mut message = report.message.clone();
+    // how far the run got, and that what was written is kept
+    let mut how_far = None;
+    if report.status != "completed" && report.status != "interrupted" {
+        let mut text = format!(
+            "the run stopped after step {} of {steps} (t = {:.6} s of {:.6} s)",
+            report.steps, report.final_time_s, case.config.solver.duration_s
+        );
+        if let Some(dir) = &recording_dir {
+            text.push_str(&format!(
+                "; the recording up to there is kept: `whipsim recover {dir}` repairs it if it \
+                 was not closed"
+            ));
+        }
+        message.push_str(&format!(" — {text}"));
+        how_far = Some(text);
+    }
     let e = &report.energy;
     let given = e.work_input_j + e.initial_mechanical_j;
     let mut dissipated_j = BTreeMap::new();
@@ -414,7 +431,6 @@ pub fn run_case(
         .into_iter()
         .map(|(k, v)| (k, percent(v)))
         .collect();
-    let peak = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let (env_max, env_x) = histories
         .vertical_moment_envelope_nm
         .iter()
@@ -427,7 +443,7 @@ pub fn run_case(
         name: case.name.clone(),
         description: case.description.clone(),
         status: report.status.clone(),
-        message: report.message.clone(),
+        message,
         steps: report.steps,
         newton_iterations: report.counters.iterations,
         factorizations: report.counters.factorizations,
@@ -444,19 +460,25 @@ pub fn run_case(
         final_kinetic_j: e.kinetic_j,
         final_potential_j: e.potential_j,
         balance_error_relative: e.balance_error_relative,
-        peak_bending_moment_nm: peak(&histories.midship_vertical_moment_nm),
-        peak_lateral_bending_moment_nm: peak(&histories.midship_lateral_moment_nm),
+        peak_bending_moment_nm: histories.peak_midship_vertical_moment_nm,
+        peak_lateral_bending_moment_nm: histories.peak_midship_lateral_moment_nm,
         peak_envelope_moment_nm: (env_max, env_x),
         peak_vertical_velocity_m_per_s: histories
             .velocity_nodes
             .iter()
-            .zip(&histories.vertical_velocity_m_per_s)
-            .map(|(&n, v)| (hull.node_x()[n], peak(v)))
+            .zip(&histories.peak_vertical_velocity_m_per_s)
+            .map(|(&n, &v)| (hull.node_x()[n], v))
             .collect(),
         notes,
         recording_dir,
         failure: super::failure::CaseFailure::from_report(&report),
     };
+    if let (Some(cf), Some(text), None) = (summary.failure.as_mut(), how_far, &report.failure) {
+        // no failing step (a recording failed): the terminal line says how far the run got
+        if cf.hint.is_none() {
+            cf.hint = Some(text);
+        }
+    }
     if let (Some(dir), Some(f), Some(cf)) = (&case_dir, &report.failure, summary.failure.as_mut()) {
         match super::failure::write_flight_record(&dir.path, f, &dof_names) {
             Ok(path) => cf.flight_recorder = Some(path.display().to_string()),
@@ -477,7 +499,16 @@ pub fn run_case(
         let mut value = recording_summary;
         value["case"] = serde_json::to_value(&summary)?;
         value["report"] = serde_json::to_value(&report)?;
-        dir.write_summary(&value)?;
+        // the case ran: a summary that cannot be written (full disk) is reported with the case,
+        // not as a case that failed to start
+        if let Err(e) = dir.write_summary(&value) {
+            let note = format!("the case summary could not be written: {e}");
+            summary.message.push_str(&format!(" ({note})"));
+            summary.notes.push(note);
+            if summary.status == "completed" {
+                summary.status = "summary_not_written".into();
+            }
+        }
     }
     Ok(CaseOutcome {
         summary,
@@ -510,9 +541,8 @@ pub fn run_study(
     }
     let study = file.study.name.clone();
     let run_id = if options.recording.is_some() {
-        let dir = options.root.join(&study);
-        std::fs::create_dir_all(&dir)
-            .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", dir.display()))?;
+        // names were checked when the file was read and the cases resolved (above); this
+        // creates the run folder exclusively, so concurrent runs never share one
         RunDirectory::next_run_id(&options.root, &study)?
     } else {
         "unrecorded".to_string()
@@ -582,17 +612,11 @@ pub fn study_dir(options: &RunOptions, study: &str, run_id: &str) -> PathBuf {
     }
 }
 
-/// Writes `value` as pretty JSON to `path`; an error names the path.
-pub fn write_json(path: &Path, value: &serde_json::Value) -> std::io::Result<()> {
-    let named = |e: std::io::Error, what: &Path| {
-        std::io::Error::new(e.kind(), format!("{}: {e}", what.display()))
-    };
-    if let Some(parent) = path.parent() {
-        std::fs::create_dir_all(parent).map_err(|e| named(e, parent))?;
-    }
-    std::fs::write(
-        path,
-        serde_json::to_string_pretty(value).unwrap_or_default(),
-    )
-    .map_err(|e| named(e, path))
+/// Writes `value` as pretty JSON to `path`, atomically (a temporary file renamed over it: never
+/// an empty or half-written file); the error names the file and the OS error.
+pub fn write_json(
+    path: &Path,
+    value: &serde_json::Value,
+) -> Result<(), crate::recording::RecordingError> {
+    crate::recording::write_json_atomically(path, value)
 }
