@@ -113,6 +113,22 @@ enum Command {
         #[arg(long)]
         rrd: PathBuf,
     },
+    /// Exports an archived run as one wide table (pandas, polars, DuckDB): one row per
+    /// recorded step (`step`, `time [s]`), one column per component of every step-rate channel,
+    /// named topic.part.label.field with the unit (`state.displacement.node03.w [m]`; Parquet
+    /// also has `unit` and `topic` in each field's metadata). Per-iteration channels
+    /// (`/newton/iteration`, `/newton/residual`) are left out: replay or read the MCAP for them.
+    Export {
+        /// The case folder holding run.mcap (`recordings/<study>/<run-id>/<case>`), or the
+        /// run.mcap itself.
+        run_dir: PathBuf,
+        /// Output format.
+        #[arg(long, value_enum)]
+        format: whipsim::recording::export::ExportFormat,
+        /// The file to write. Default: run.parquet or run.csv next to run.mcap.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Compares two archived runs: a table of peak and RMS differences per channel group, and
     /// one .rrd with both runs under compare/a/… and compare/b/… for overlay in the viewer.
     Compare {
@@ -404,6 +420,20 @@ fn dispatch(cli: Cli) -> Result<()> {
         Some(Command::Replay { mcap, rrd }) => {
             let stats = whipsim::recording::replay::replay(&mcap, &rrd)?;
             println!("wrote {} ({stats:?})", rrd.display());
+            Ok(())
+        }
+        Some(Command::Export {
+            run_dir,
+            format,
+            out,
+        }) => {
+            let stats = whipsim::recording::export::export(&run_dir, format, out.as_deref())?;
+            println!(
+                "wrote {} ({} rows, {} columns)",
+                stats.path.display(),
+                stats.rows,
+                stats.columns
+            );
             Ok(())
         }
         Some(Command::Compare { a, b, rrd }) => {

@@ -16,7 +16,8 @@
 //!   ending with a record of how the run ended. [`install_interrupt_handler`] wires Ctrl-C to
 //!   [`crate::solver::Analysis::stop_flag`].
 //! - [`recover`] repairs the files of a run that did not close them (`kill -9`, full disk).
-//! - [`replay`] turns an MCAP file back into a `.rrd`; [`compare`] sets two runs side by side.
+//! - [`replay`] turns an MCAP file back into a `.rrd`; [`compare`] sets two runs side by side;
+//!   [`export`] writes one as a wide Parquet or CSV table.
 //!
 //! Only this module names `rerun`, `mcap` and `indicatif`.
 
@@ -26,6 +27,7 @@ pub mod cdr;
 pub mod compare;
 mod context;
 mod description;
+pub mod export;
 mod interrupt;
 mod mcap_sink;
 mod memory_sink;
