@@ -13,7 +13,7 @@ pub const RUN_FAILED: u8 = 1;
 pub const BAD_INPUT: u8 = 2;
 
 /// The exit status for `error`: [`BAD_INPUT`] when its chain holds a refused field or an
-/// unreadable config, else [`RUN_FAILED`].
+/// unreadable config (or an export's unreadable recording), else [`RUN_FAILED`].
 pub fn status_of(error: &anyhow::Error) -> u8 {
     let bad_input = error.chain().any(|cause| {
         cause.is::<InvalidField>()
@@ -29,6 +29,13 @@ pub fn status_of(error: &anyhow::Error) -> u8 {
             || matches!(
                 cause.downcast_ref::<crate::recording::RecordingError>(),
                 Some(crate::recording::RecordingError::InvalidSetting(_))
+            )
+            || matches!(
+                cause.downcast_ref::<crate::recording::export::ExportError>(),
+                Some(
+                    crate::recording::export::ExportError::NoRecording { .. }
+                        | crate::recording::export::ExportError::Read { .. }
+                )
             )
     });
     if bad_input {
