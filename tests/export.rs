@@ -1,7 +1,8 @@
 //! `whipsim export`: a short real bubble case (the main job's `all` case, shortened) recorded
-//! at level `steps`, exported as Parquet and CSV (`whipsim export`'s library call); the Parquet file is read
-//! back with the parquet crate's reader, the CSV by parsing, and both are checked against the
-//! values decoded from the MCAP file: one row per recorded step, columns bit-identical.
+//! at level `steps`, exported as Parquet and CSV (the library call behind `whipsim export`);
+//! the Parquet file is read back with the parquet crate's reader, the CSV by parsing, and both
+//! are checked against the values decoded from the MCAP file: one row per recorded step,
+//! columns bit-identical.
 
 use arrow_array::{Array, Float64Array, Int64Array, RecordBatch};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
