@@ -94,7 +94,18 @@ pub enum ChannelKey {
     NewtonIteration,
     /// The residual vector of one Newton iteration.
     Residual,
+    /// The flight recorder's residual and increment vectors of the last steps' iterations,
+    /// written only when a run fails (fields in the order of [`FLIGHT_RECORDER_HEADER`], then
+    /// the residual and the increment in the plan's DOF order).
+    FlightRecorder,
 }
+
+/// The leading fields of a flight-recorder message: (name, type, unit).
+pub const FLIGHT_RECORDER_HEADER: [(&str, Wire, &str); 3] = [
+    ("step", Wire::Uint64, ""),
+    ("iteration", Wire::Uint32, ""),
+    ("time", Wire::Float64, "s"),
+];
 
 /// How often a channel gets a message.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -440,6 +451,7 @@ impl ChannelPlan {
             level: RecordingLevel::Full,
             groups: layout.groups("newton/residual", 0, "N", "N m"),
         });
+        channels.push(flight_recorder_channel(&dof_order, system.dof_names()));
         Self {
             channels,
             nodes,
@@ -723,7 +735,7 @@ fn section_channel(stations_x_m: &[f64]) -> Channel {
 }
 
 /// The fields of a Newton iteration message, in order: (name, type, unit, group).
-pub const NEWTON_FIELDS: [(&str, Wire, &str, Option<&str>); 7] = [
+pub const NEWTON_FIELDS: [(&str, Wire, &str, Option<&str>); 11] = [
     ("step", Wire::Uint64, "", None),
     ("iteration", Wire::Uint32, "", Some("newton/iteration")),
     ("global_iteration", Wire::Uint64, "", None),
@@ -751,7 +763,67 @@ pub const NEWTON_FIELDS: [(&str, Wire, &str, Option<&str>); 7] = [
         "",
         Some("newton/tangent_rebuilt"),
     ),
+    ("criterion", Wire::Uint8, "", Some("newton/criterion")),
+    (
+        "line_search_backtracks",
+        Wire::Uint32,
+        "",
+        Some("newton/line_search_backtracks"),
+    ),
+    ("worst_dof", Wire::Uint32, "", None),
+    (
+        "worst_residual",
+        Wire::Float64,
+        "N|N m",
+        Some("newton/worst_residual"),
+    ),
 ];
+
+/// The flight recorder's channel: declared in a file only when a failing run writes it.
+fn flight_recorder_channel(dof_order: &[usize], dof_names: &[String]) -> Channel {
+    let labels: Vec<String> = dof_order.iter().map(|&i| dof_names[i].clone()).collect();
+    let n = labels.len();
+    let header = FLIGHT_RECORDER_HEADER.len();
+    let mut parts: Vec<Part> = FLIGHT_RECORDER_HEADER
+        .iter()
+        .map(|(name, wire, unit)| Part::field(Field::typed(*name, *wire, *unit)))
+        .collect();
+    parts.push(Part::field(Field::array(
+        "residual",
+        "N|N m",
+        labels.clone(),
+    )));
+    parts.push(Part::field(Field::array(
+        "increment",
+        "m|rad",
+        labels.clone(),
+    )));
+    Channel {
+        key: ChannelKey::FlightRecorder,
+        topic: "/newton/flight_recorder".into(),
+        message: MessageDef {
+            type_name: "FlightRecorder".into(),
+            doc: "Written only when a run fails: every Newton iteration the flight recorder kept of the last steps (the failing step last), with its step, its index in the step (0 = predictor), the step's end time, the residual vector R at the iterate (N or N m per DOF) and the increment that produced it (m or rad per DOF, zeros at the predictor), both in the plan's DOF order.".into(),
+            parts,
+        },
+        rate: Rate::Iteration,
+        level: RecordingLevel::Summary,
+        groups: vec![
+            Group {
+                path: "newton/flight_recorder/residual".into(),
+                start: header,
+                labels: labels.clone(),
+                unit: "N|N m".into(),
+            },
+            Group {
+                path: "newton/flight_recorder/increment".into(),
+                start: header + n,
+                labels,
+                unit: "m|rad".into(),
+            },
+        ],
+    }
+}
 
 fn newton_channel() -> Channel {
     Channel {
@@ -759,7 +831,7 @@ fn newton_channel() -> Channel {
         topic: "/newton/iteration".into(),
         message: MessageDef {
             type_name: "NewtonIteration".into(),
-            doc: "One Newton iteration: the step it belongs to, its index in the step (0 = predictor), the global iteration counter, the infinity norms of the residual before its solve and of the increment it applied, the residual over the force scale, and whether the tangent was rebuilt.".into(),
+            doc: "One Newton iteration: the step it belongs to, its index in the step (0 = predictor), the global iteration counter, the infinity norms of the residual before its solve and of the increment it applied, the residual over the force scale, whether the tangent was rebuilt, the convergence test's decision (criterion: 0 continue, 1 residual, 2 increment, 3 both, 4 absolute_floor, 5 diverged), the line-search halvings of the increment, the DOF with the largest |residual| (worst_dof: global DOF index, named by the run metadata's dof_names) and the signed residual there (worst_residual).".into(),
             parts: NEWTON_FIELDS
                 .iter()
                 .map(|(n, w, u, _)| Part::field(Field::typed(*n, *w, *u)))

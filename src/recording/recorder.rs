@@ -18,6 +18,10 @@ use crate::solver::{IterationEvent, Observer, ObserverError, RunEnd, RunStart, S
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+/// Step attempts whose first global iteration the recorder keeps (more than any flight
+/// recorder's depth with retries).
+const STEP_STARTS_KEPT: usize = 1024;
+
 /// What a recording holds, for the summary.
 #[derive(Debug, Clone, Default, serde::Serialize)]
 pub struct RecordingStatistics {
@@ -75,6 +79,9 @@ pub struct Recorder {
     last_seen: (usize, f64, usize),
     pending: Vec<IterationRecord>,
     pending_recorded: bool,
+    /// (step, global iteration of its predictor) of the latest attempts, newest last: places
+    /// the flight recorder's iterations on the global iteration timeline.
+    step_starts: std::collections::VecDeque<(usize, u64)>,
     scratch: Vec<f64>,
     took: Vec<bool>,
     finished: bool,
@@ -137,6 +144,7 @@ impl Recorder {
             last_seen: (0, 0.0, 0),
             pending: Vec::new(),
             pending_recorded: false,
+            step_starts: std::collections::VecDeque::new(),
             scratch: Vec::new(),
             took: Vec::new(),
             finished: false,
@@ -285,6 +293,49 @@ impl Recorder {
         Ok(norms)
     }
 
+    /// Writes the flight recorder's iterations of a failed run (every sink that takes the
+    /// failing steps).
+    fn record_flight(
+        &mut self,
+        record: &crate::solver::FlightRecord,
+    ) -> Result<(), RecordingError> {
+        let (Some(plan), Some(sampler)) = (self.plan.as_ref(), self.sampler.as_ref()) else {
+            return Ok(());
+        };
+        let Some(c) = plan.find(|k| *k == ChannelKey::FlightRecorder) else {
+            return Ok(());
+        };
+        let channel = &plan.channels[c];
+        for step in record {
+            if !self
+                .sinks
+                .any(|s| s.wants(channel, step.step, Emphasis::FailedStep))
+            {
+                continue;
+            }
+            let first = self
+                .step_starts
+                .iter()
+                .rev()
+                .find(|(s, _)| *s == step.step)
+                .map(|&(_, g)| g);
+            for it in &step.iterations {
+                let index = TimeIndex {
+                    step: step.step as i64,
+                    time_s: step.time,
+                    iteration: first.map(|g| (g + it.iteration as u64) as i64),
+                };
+                sampler.flight_values(step.step, step.time, it, &mut self.scratch);
+                for sink in self.sinks.all() {
+                    if sink.wants(channel, step.step, Emphasis::FailedStep) {
+                        sink.write(c, &index, &self.scratch)?;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Writes the final record, finishes every sink and writes the summary. Idempotent.
     fn close(&mut self, end: EndRecord) -> Result<(), RecordingError> {
         if self.finished {
@@ -368,6 +419,13 @@ impl Observer for Recorder {
             self.pending.clear();
             self.pending_recorded = false;
         }
+        if event.iteration == 0 {
+            if self.step_starts.len() >= STEP_STARTS_KEPT {
+                self.step_starts.pop_front();
+            }
+            self.step_starts
+                .push_back((event.step, event.global_iteration));
+        }
         let it = IterationRecord::from(event);
         let result = self.record_iteration(&it, event.residual, Emphasis::Regular);
         self.pending.push(it);
@@ -408,6 +466,11 @@ impl Observer for Recorder {
                             first_error.get_or_insert(e);
                             break;
                         }
+                    }
+                }
+                if first_error.is_none() {
+                    if let Err(e) = self.record_flight(&failure.flight_record) {
+                        first_error.get_or_insert(e);
                     }
                 }
             }

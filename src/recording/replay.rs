@@ -173,7 +173,9 @@ impl RecordedPlan {
             },
             Rate::Iteration => TimeIndex {
                 step: match self.plan.channels[c].key {
-                    ChannelKey::NewtonIteration => values.first().map_or(step, |&s| s as i64),
+                    ChannelKey::NewtonIteration | ChannelKey::FlightRecorder => {
+                        values.first().map_or(step, |&s| s as i64)
+                    }
                     _ => step,
                 },
                 time_s,

@@ -4,7 +4,7 @@
 use super::context::{ModalCoordinate, SectionLoads, SectionLoadsFn};
 use super::plan::{ChannelKey, ChannelPlan, EnergyTerm, StateQuantity};
 use super::RecordingError;
-use crate::solver::{IterationEvent, StepEvent};
+use crate::solver::{Criterion, IterationEvent, IterationTrace, StepEvent};
 
 /// One Newton iteration as the recorder keeps it (the event without its borrowed residual).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -25,6 +25,27 @@ pub struct IterationRecord {
     pub increment_norm_inf: f64,
     /// Whether the tangent was rebuilt.
     pub tangent_rebuilt: bool,
+    /// What the convergence test decided at this iterate.
+    pub criterion: Criterion,
+    /// Line-search halvings of this iteration's increment.
+    pub line_search_backtracks: usize,
+    /// The DOF with the largest |residual| (global index).
+    pub worst_dof: usize,
+    /// The residual at that DOF (signed), N or N·m.
+    pub worst_residual: f64,
+}
+
+/// The code a recording stores for a convergence decision (documented in the Newton
+/// iteration channel's message).
+pub fn criterion_code(criterion: Criterion) -> f64 {
+    match criterion {
+        Criterion::Continue => 0.0,
+        Criterion::Residual => 1.0,
+        Criterion::Increment => 2.0,
+        Criterion::Both => 3.0,
+        Criterion::AbsoluteFloor => 4.0,
+        Criterion::Diverged => 5.0,
+    }
 }
 
 impl From<&IterationEvent<'_>> for IterationRecord {
@@ -38,6 +59,10 @@ impl From<&IterationEvent<'_>> for IterationRecord {
             relative_residual: e.relative_residual,
             increment_norm_inf: e.increment_norm_inf,
             tangent_rebuilt: e.tangent_rebuilt,
+            criterion: e.criterion,
+            line_search_backtracks: e.line_search_backtracks,
+            worst_dof: e.worst_dof,
+            worst_residual: e.worst_residual,
         }
     }
 }
@@ -166,7 +191,7 @@ impl Sampler {
                 }
             }
             ChannelKey::NewtonStep => out.push(event.iterations as f64),
-            ChannelKey::NewtonIteration | ChannelKey::Residual => {}
+            ChannelKey::NewtonIteration | ChannelKey::Residual | ChannelKey::FlightRecorder => {}
         }
         Ok(())
     }
@@ -191,6 +216,10 @@ impl Sampler {
                     it.relative_residual,
                     it.increment_norm_inf,
                     if it.tangent_rebuilt { 1.0 } else { 0.0 },
+                    criterion_code(it.criterion),
+                    it.line_search_backtracks as f64,
+                    it.worst_dof as f64,
+                    it.worst_residual,
                 ]);
                 true
             }
@@ -203,5 +232,15 @@ impl Sampler {
             },
             _ => false,
         }
+    }
+
+    /// The flight-recorder message of one kept iteration of step `step` (ending at `time`,
+    /// s), into `out` (cleared): step, iteration, time, then the residual and the increment
+    /// in the plan's DOF order.
+    pub fn flight_values(&self, step: usize, time: f64, it: &IterationTrace, out: &mut Vec<f64>) {
+        out.clear();
+        out.extend([step as f64, it.iteration as f64, time]);
+        self.nodal(&it.residual, out);
+        self.nodal(&it.increment, out);
     }
 }
