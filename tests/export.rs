@@ -9,7 +9,7 @@ use arrow_array::{Array, Float64Array, Int64Array, RecordBatch};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use whipsim::recording::export::{export, ExportFormat};
+use whipsim::recording::export::{export, export_in_batches, ExportFormat};
 use whipsim::recording::replay::{read_metadata, RecordedPlan, RunMetadata};
 use whipsim::recording::{Rate, RecordingLevel};
 
@@ -218,6 +218,28 @@ fn export_parquet_and_csv_match_the_mcap_values() {
     }
     let moving = &decoded.values[&checked[0].1];
     assert!(moving.values().any(|&w| w != 0.0), "the hull moves");
+
+    // the same table in batches of 3 rows (row groups of 6): the streaming writer's batch
+    // boundaries change nothing
+    let batched_path = root.join("batched.parquet");
+    let batched = export_in_batches(&case, ExportFormat::Parquet, Some(&batched_path), Some(3))
+        .expect("export parquet in batches");
+    assert_eq!(batched.rows, decoded.steps.len());
+    let file = std::fs::File::open(&batched_path).unwrap();
+    let builder = ParquetRecordBatchReaderBuilder::try_new(file).unwrap();
+    let groups = builder.metadata().num_row_groups();
+    assert_eq!(groups, decoded.steps.len().div_ceil(6), "row groups");
+    let parts: Vec<RecordBatch> = builder.build().unwrap().map(|b| b.unwrap()).collect();
+    assert_eq!(parts[0].schema(), schema, "same schema");
+    let mut row = 0;
+    for part in &parts {
+        for (k, column) in part.columns().iter().enumerate() {
+            let whole = batch.column(k).slice(row, part.num_rows());
+            assert_eq!(column.to_data(), whole.to_data(), "column {k} at row {row}");
+        }
+        row += part.num_rows();
+    }
+    assert_eq!(row, decoded.steps.len());
 
     // CSV, explicit --out, RUN_DIR given as the run.mcap path
     let csv_path = root.join("table.csv");

@@ -12,6 +12,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use whipsim::recording::cdr::decode_string;
 use whipsim::recording::compare::compare;
+use whipsim::recording::mcap_read::{messages_of_bytes, MessageFile, RecordingHead};
 use whipsim::recording::replay::{read_metadata, replay, RecordedPlan, RunMetadata};
 use whipsim::recording::{
     install_interrupt_handler, schema, Channel, ChannelPlan, ProgressObserver, Recorder,
@@ -454,6 +455,43 @@ fn round_trip_every_value_equals_the_solvers_own() {
     assert!(!run["git_revision"].is_empty());
     assert!(run["resolved_config"].contains("[rig]"));
     assert_eq!(meta[schema::RUN_END_METADATA]["status"], "completed");
+    // the head read from the summary section equals the one a scan of every record finds,
+    // in the file and in memory; the streamed messages are the in-memory reader's
+    let mcap_path = dir.join("run.mcap");
+    let head = RecordingHead::from_bytes(&bytes).unwrap();
+    assert_eq!(head.metadata, meta);
+    assert_eq!(
+        head.channels.len(),
+        m.channels.len() + 1,
+        "every planned channel, /run/end"
+    );
+    assert!(head.channels.windows(2).all(|w| w[0].id < w[1].id));
+    let from_summary = RecordingHead::from_summary(&mcap_path).unwrap();
+    assert_eq!(from_summary.as_ref(), Some(&head));
+    assert_eq!(RecordingHead::from_scan(&mcap_path).unwrap(), head);
+    let streamed: Vec<_> = MessageFile::open(&mcap_path)
+        .unwrap()
+        .map(|m| m.unwrap())
+        .collect();
+    let in_memory: Vec<_> = messages_of_bytes(&bytes)
+        .unwrap()
+        .map(|m| m.unwrap())
+        .collect();
+    assert_eq!(streamed.len(), in_memory.len());
+    assert!(streamed
+        .iter()
+        .zip(&in_memory)
+        .all(|(a, b)| a.channel.id == b.channel.id
+            && a.sequence == b.sequence
+            && a.log_time == b.log_time
+            && a.data == b.data));
+    // a copy cut in its middle has no summary: the head then comes from the scan, which
+    // reports the cut with the file's name
+    let cut = dir.join("cut.mcap");
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    assert_eq!(RecordingHead::from_summary(&cut).unwrap(), None);
+    let err = RecordingHead::from_file(&cut).unwrap_err().to_string();
+    assert!(err.contains("cut.mcap"), "{err}");
     let end = last_record(&m);
     assert_eq!(end["status"], "completed");
     assert_eq!(end["steps"], steps);

@@ -5,8 +5,9 @@
 //! Step-level channels are compared by step index (the per-iteration Newton records are not
 //! compared: the two runs may iterate differently; their iteration counts per step are).
 
+use super::mcap_read::{MessageFile, RecordingHead};
 use super::plan::{ChannelKey, Rate};
-use super::replay::{self, read_file, RecordedPlan, RunMetadata};
+use super::replay::{self, RecordedPlan, RunMetadata};
 use super::rerun_sink::RerunSink;
 use super::rerun_stream::{open_rrd, TIME_TIMELINE};
 use super::sink::Sink;
@@ -87,26 +88,26 @@ struct StepBundle {
     values: HashMap<(String, String), f64>,
 }
 
-/// Reads a recording step by step (a step ends with its `/newton/step` message).
-struct StepReader<'a> {
-    stream: mcap::MessageStream<'a>,
+/// Reads a recording step by step (a step ends with its `/newton/step` message), streaming
+/// its file.
+struct StepReader {
+    stream: MessageFile,
     recorded: RecordedPlan,
     current: Option<StepBundle>,
 }
 
-impl<'a> StepReader<'a> {
-    fn new(bytes: &'a [u8], meta: &RunMetadata) -> Result<Self, RecordingError> {
+impl StepReader {
+    fn new(path: &Path, head: &RecordingHead, meta: &RunMetadata) -> Result<Self, RecordingError> {
         Ok(Self {
-            stream: mcap::MessageStream::new(bytes)
-                .map_err(|e| RecordingError::Mcap(e.to_string()))?,
-            recorded: RecordedPlan::read(bytes, meta)?,
+            stream: MessageFile::open(path)?,
+            recorded: RecordedPlan::from_head(head, meta)?,
             current: None,
         })
     }
 
     fn next_step(&mut self) -> Result<Option<StepBundle>, RecordingError> {
         for message in self.stream.by_ref() {
-            let message = message.map_err(|e| RecordingError::Mcap(e.to_string()))?;
+            let message = message?;
             let Some((c, values)) = self.recorded.decode(&message)? else {
                 continue;
             };
@@ -147,12 +148,12 @@ struct Accumulator {
 /// Compares recordings `a` and `b` (MCAP files); with `rrd`, writes both into one `.rrd`
 /// under `compare/a/` and `compare/b/` with the table at `compare/table`.
 pub fn compare(a: &Path, b: &Path, rrd: Option<&Path>) -> Result<Comparison, RecordingError> {
-    let bytes_a = read_file(a)?;
-    let bytes_b = read_file(b)?;
-    let meta_a = RunMetadata::from_records(&replay::read_metadata(&bytes_a)?)?;
-    let meta_b = RunMetadata::from_records(&replay::read_metadata(&bytes_b)?)?;
-    let mut reader_a = StepReader::new(&bytes_a, &meta_a)?;
-    let mut reader_b = StepReader::new(&bytes_b, &meta_b)?;
+    let head_a = RecordingHead::from_file(a)?;
+    let head_b = RecordingHead::from_file(b)?;
+    let meta_a = RunMetadata::from_records(&head_a.metadata)?;
+    let meta_b = RunMetadata::from_records(&head_b.metadata)?;
+    let mut reader_a = StepReader::new(a, &head_a, &meta_a)?;
+    let mut reader_b = StepReader::new(b, &head_b, &meta_b)?;
     let mut groups: BTreeMap<String, Accumulator> = BTreeMap::new();
     let mut only_a = std::collections::BTreeSet::new();
     let mut only_b = std::collections::BTreeSet::new();
@@ -243,9 +244,9 @@ pub fn compare(a: &Path, b: &Path, rrd: Option<&Path>) -> Result<Comparison, Rec
             &rerun::archetypes::TextDocument::from_markdown(comparison.table()),
         )
         .map_err(|e| RecordingError::Rerun(e.to_string()))?;
-        for (prefix, label, bytes, palette) in [
-            ("compare/a/", "a ", &bytes_a, &RUN_A_COLOURS),
-            ("compare/b/", "b ", &bytes_b, &RUN_B_COLOURS),
+        for (prefix, label, path, head, palette) in [
+            ("compare/a/", "a ", a, &head_a, &RUN_A_COLOURS),
+            ("compare/b/", "b ", b, &head_b, &RUN_B_COLOURS),
         ] {
             let mut sink = RerunSink::new(
                 rec.clone(),
@@ -256,7 +257,7 @@ pub fn compare(a: &Path, b: &Path, rrd: Option<&Path>) -> Result<Comparison, Rec
             .with_label_prefix(label)
             .with_series_colours(palette)
             .without_blueprint();
-            replay::replay_into(bytes, &mut sink)?;
+            replay::replay_into(head, MessageFile::open(path)?, &mut sink)?;
             sink.finish()?;
         }
         let modal: Vec<String> = comparison

@@ -3,11 +3,14 @@
 //! the unit in the column name (`state.displacement.node03.w [m]`) and, in Parquet, also in
 //! the field metadata (`unit`, `topic`). The channel plan and the values come from the file
 //! alone, through [`super::replay::RecordedPlan`]. Per-iteration channels (`/newton/iteration`,
-//! `/newton/residual`) have no place in a per-step table and are left out.
+//! `/newton/residual`) have no place in a per-step table and are left out. The file is streamed
+//! ([`super::mcap_read`]) and the table written a batch of rows at a time, so memory does not
+//! grow with the run.
 
+use super::mcap_read::{MessageFile, RecordingHead};
 use super::message::{unique, Wire};
 use super::plan::{ChannelPlan, Rate};
-use super::replay::{read_file, read_metadata, RecordedPlan, RunMetadata};
+use super::replay::{RecordedPlan, RunMetadata};
 use super::RecordingError;
 use arrow_array::{ArrayRef, Float64Array, Int64Array, RecordBatch};
 use arrow_schema::{DataType, Field, Schema};
@@ -76,19 +79,17 @@ pub struct ExportColumn {
     pub topic: String,
     /// Whether the values are integers or flags on the wire (written as Int64 in Parquet).
     pub integer: bool,
-    /// Values, one per row; `None` where the channel has no message at that step.
-    pub values: Vec<Option<f64>>,
 }
 
-/// A run as a wide table: `step`, `time [s]`, then every channel component.
-#[derive(Debug, Clone, Default)]
-pub struct WideTable {
-    /// The recorded step of each row.
-    pub steps: Vec<i64>,
-    /// Simulation time of each row, s (the log time of the step's first message).
-    pub time_s: Vec<f64>,
-    /// Channel columns, in the file's channel order, then field order.
-    pub columns: Vec<ExportColumn>,
+/// One row of the wide table: a recorded step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExportRow {
+    /// The recorded step.
+    pub step: i64,
+    /// Simulation time, s (the log time of the step's first message).
+    pub time_s: f64,
+    /// One value per column; `None` where the channel has no message at that step.
+    pub values: Vec<Option<f64>>,
 }
 
 /// What an export wrote.
@@ -158,7 +159,6 @@ fn build_columns(plan: &ChannelPlan) -> (Vec<ExportColumn>, HashMap<usize, usize
                         unit: field.unit.clone(),
                         topic: channel.topic.clone(),
                         integer: field.wire != Wire::Float64,
-                        values: Vec::new(),
                     });
                 }
             }
@@ -171,81 +171,169 @@ fn build_columns(plan: &ChannelPlan) -> (Vec<ExportColumn>, HashMap<usize, usize
     (columns, first_column)
 }
 
-/// Reads the MCAP recording `bytes` into a wide table.
-pub fn wide_table(bytes: &[u8]) -> Result<WideTable, RecordingError> {
-    let meta = RunMetadata::from_records(&read_metadata(bytes)?)?;
-    let recorded = RecordedPlan::read(bytes, &meta)?;
-    let (columns, first_column) = build_columns(&recorded.plan);
-    let mut table = WideTable {
-        columns,
-        ..WideTable::default()
-    };
-    let mut row_of_step: HashMap<i64, usize> = HashMap::new();
-    for message in
-        mcap::MessageStream::new(bytes).map_err(|e| RecordingError::Mcap(e.to_string()))?
-    {
-        let message = message.map_err(|e| RecordingError::Mcap(e.to_string()))?;
-        let Some(&c) = recorded.channel_of_id.get(&message.channel.id) else {
-            continue;
-        };
-        let Some(&first) = first_column.get(&c) else {
-            continue; // a per-iteration channel
-        };
-        let Some((_, values)) = recorded.decode(&message)? else {
-            continue;
-        };
-        let index = recorded.index(c, &message, &values, 0);
-        let row = *row_of_step.entry(index.step).or_insert_with(|| {
-            table.steps.push(index.step);
-            table.time_s.push(index.time_s);
-            for column in &mut table.columns {
-                column.values.push(None);
+/// The wide table's rows, read one recorded step at a time from a stream of messages (a
+/// step's messages are consecutive in a recording; the per-iteration channels are skipped).
+pub struct RowReader<M> {
+    messages: M,
+    recorded: RecordedPlan,
+    columns: Vec<ExportColumn>,
+    first_column: HashMap<usize, usize>,
+    current: Option<ExportRow>,
+}
+
+impl<M: Iterator<Item = Result<mcap::Message<'static>, RecordingError>>> RowReader<M> {
+    /// Rows of the recording with head `head` and messages `messages`.
+    pub fn new(head: &RecordingHead, messages: M) -> Result<Self, RecordingError> {
+        let meta = RunMetadata::from_records(&head.metadata)?;
+        let recorded = RecordedPlan::from_head(head, &meta)?;
+        let (columns, first_column) = build_columns(&recorded.plan);
+        Ok(Self {
+            messages,
+            recorded,
+            columns,
+            first_column,
+            current: None,
+        })
+    }
+
+    /// The columns, `step` and `time [s]` not included.
+    pub fn columns(&self) -> &[ExportColumn] {
+        &self.columns
+    }
+
+    /// The next row, `None` after the last.
+    pub fn next_row(&mut self) -> Result<Option<ExportRow>, RecordingError> {
+        for message in self.messages.by_ref() {
+            let message = message?;
+            let Some(&c) = self.recorded.channel_of_id.get(&message.channel.id) else {
+                continue;
+            };
+            let Some(&first) = self.first_column.get(&c) else {
+                continue; // a per-iteration channel
+            };
+            let Some((_, values)) = self.recorded.decode(&message)? else {
+                continue;
+            };
+            let index = self.recorded.index(c, &message, &values, 0);
+            let mut done = None;
+            match &self.current {
+                Some(row) if row.step == index.step => {}
+                Some(row) if index.step < row.step => {
+                    return Err(RecordingError::Decode {
+                        topic: message.channel.topic.clone(),
+                        reason: format!(
+                            "a message of step {} after step {}: the file's messages are not \
+                             in step order",
+                            index.step, row.step
+                        ),
+                    });
+                }
+                _ => {
+                    done = self.current.replace(ExportRow {
+                        step: index.step,
+                        time_s: index.time_s,
+                        values: vec![None; self.columns.len()],
+                    });
+                }
             }
-            table.steps.len() - 1
-        });
-        for (k, v) in values.into_iter().enumerate() {
-            if let Some(column) = table.columns.get_mut(first + k) {
-                column.values[row] = Some(v);
+            if let Some(row) = self.current.as_mut() {
+                for (k, v) in values.into_iter().enumerate() {
+                    if let Some(cell) = row.values.get_mut(first + k) {
+                        *cell = Some(v);
+                    }
+                }
+            }
+            if done.is_some() {
+                return Ok(done);
             }
         }
+        Ok(self.current.take())
     }
-    Ok(table)
+}
+
+/// Batches per Parquet row group: a row group of about 16 MiB of values. The writer holds a
+/// row group's encoded pages until it is complete: with 8 batches (64 MiB) an export of
+/// 2 × 10⁵ rows of 260 columns peaked at 242 MB RSS, with 2 at 87 MB, for a file 0.7 % larger.
+const ROW_GROUP_BATCHES: usize = 2;
+
+/// Rows per Arrow batch for `columns` columns: about 8 MiB of values, at least 64 rows.
+fn default_rows_per_batch(columns: usize) -> usize {
+    ((8 << 20) / (8 * columns.max(1))).max(64)
 }
 
 /// Exports the run `run` (a case folder or its `run.mcap`) as `format` to `out` (default:
 /// `run.parquet` or `run.csv` next to the MCAP file). The file is written atomically
-/// (a temporary file, then rename).
+/// (a temporary file, then rename). The recording is streamed: memory holds one batch of
+/// rows (about 8 MiB of values), whatever the run's length.
 pub fn export(
     run: &Path,
     format: ExportFormat,
     out: Option<&Path>,
+) -> Result<ExportStatistics, ExportError> {
+    export_in_batches(run, format, out, None)
+}
+
+/// [`export`] with `rows_per_batch` rows per Arrow batch (default: about 8 MiB of values);
+/// a Parquet row group holds up to two batches.
+pub fn export_in_batches(
+    run: &Path,
+    format: ExportFormat,
+    out: Option<&Path>,
+    rows_per_batch: Option<usize>,
 ) -> Result<ExportStatistics, ExportError> {
     let mcap = mcap_path(run)?;
     let read_error = |source| ExportError::Read {
         path: mcap.clone(),
         source,
     };
-    let bytes = read_file(&mcap).map_err(read_error)?;
-    let table = wide_table(&bytes).map_err(read_error)?;
+    let head = RecordingHead::from_file(&mcap).map_err(read_error)?;
+    let messages = MessageFile::open(&mcap).map_err(read_error)?;
+    let mut rows = RowReader::new(&head, messages).map_err(read_error)?;
+    let rows_per_batch = rows_per_batch
+        .unwrap_or_else(|| default_rows_per_batch(rows.columns().len()))
+        .max(1);
     let path = match out {
         Some(p) => p.to_path_buf(),
         None => mcap.with_extension(format.extension()),
     };
     let tmp = path.with_extension(format!("{}.tmp{}", format.extension(), std::process::id()));
     let written = match format {
-        ExportFormat::Parquet => write_parquet(&table, &tmp),
-        ExportFormat::Csv => write_csv(&table, &tmp),
+        ExportFormat::Parquet => write_parquet(&mut rows, rows_per_batch, &tmp),
+        ExportFormat::Csv => write_csv(&mut rows, &tmp),
+    };
+    let written = match written {
+        Ok(count) => std::fs::rename(&tmp, &path)
+            .map(|()| count)
+            .map_err(|e| WriteFailure::Output(e.to_string())),
+        Err(e) => Err(e),
+    };
+    match written {
+        Ok(count) => Ok(ExportStatistics {
+            path,
+            rows: count,
+            columns: rows.columns().len() + 2,
+        }),
+        Err(failure) => {
+            std::fs::remove_file(&tmp).ok();
+            Err(match failure {
+                WriteFailure::Input(source) => ExportError::Read { path: mcap, source },
+                WriteFailure::Output(reason) => ExportError::Write { path, reason },
+            })
+        }
     }
-    .and_then(|()| std::fs::rename(&tmp, &path).map_err(|e| e.to_string()));
-    if let Err(reason) = written {
-        std::fs::remove_file(&tmp).ok();
-        return Err(ExportError::Write { path, reason });
+}
+
+/// Why writing an export stopped: the recording could not be read on, or the output not
+/// written.
+enum WriteFailure {
+    Input(RecordingError),
+    Output(String),
+}
+
+impl From<RecordingError> for WriteFailure {
+    fn from(e: RecordingError) -> Self {
+        WriteFailure::Input(e)
     }
-    Ok(ExportStatistics {
-        path,
-        rows: table.steps.len(),
-        columns: table.columns.len() + 2,
-    })
 }
 
 fn field_with_unit(name: &str, kind: DataType, unit: &str, topic: &str) -> Field {
@@ -256,50 +344,89 @@ fn field_with_unit(name: &str, kind: DataType, unit: &str, topic: &str) -> Field
     Field::new(name, kind, true).with_metadata(metadata)
 }
 
-/// Writes `table` as Parquet (zstd, one row group), as `crate::sweep` writes its table.
-fn write_parquet(table: &WideTable, path: &Path) -> Result<(), String> {
+/// The rows of one Arrow batch, column by column.
+fn batch_of(
+    schema: &Arc<Schema>,
+    columns: &[ExportColumn],
+    batch: &[ExportRow],
+) -> Result<RecordBatch, String> {
+    let mut arrays: Vec<ArrayRef> = vec![
+        Arc::new(Int64Array::from_iter_values(batch.iter().map(|r| r.step))),
+        Arc::new(Float64Array::from_iter_values(
+            batch.iter().map(|r| r.time_s),
+        )),
+    ];
+    for (k, c) in columns.iter().enumerate() {
+        let cells = batch.iter().map(|r| r.values[k]);
+        let array: ArrayRef = if c.integer {
+            Arc::new(Int64Array::from_iter(cells.map(|v| v.map(|x| x as i64))))
+        } else {
+            Arc::new(Float64Array::from_iter(cells))
+        };
+        arrays.push(array);
+    }
+    RecordBatch::try_new(schema.clone(), arrays).map_err(|e| e.to_string())
+}
+
+/// Writes the rows as Parquet (zstd, no dictionaries), `rows_per_batch` rows per batch, row
+/// groups of up to [`ROW_GROUP_BATCHES`] batches; returns the row count.
+fn write_parquet<M>(
+    rows: &mut RowReader<M>,
+    rows_per_batch: usize,
+    path: &Path,
+) -> Result<usize, WriteFailure>
+where
+    M: Iterator<Item = Result<mcap::Message<'static>, RecordingError>>,
+{
+    let out = |e: &dyn std::fmt::Display| WriteFailure::Output(e.to_string());
     let mut fields = vec![
         field_with_unit("step", DataType::Int64, "", ""),
         field_with_unit("time [s]", DataType::Float64, "s", ""),
     ];
-    let mut arrays: Vec<ArrayRef> = vec![
-        Arc::new(Int64Array::from(table.steps.clone())),
-        Arc::new(Float64Array::from(table.time_s.clone())),
-    ];
-    for c in &table.columns {
-        let (kind, array): (DataType, ArrayRef) = if c.integer {
-            (
-                DataType::Int64,
-                Arc::new(Int64Array::from(
-                    c.values
-                        .iter()
-                        .map(|v| v.map(|x| x as i64))
-                        .collect::<Vec<_>>(),
-                )),
-            )
+    for c in rows.columns() {
+        let kind = if c.integer {
+            DataType::Int64
         } else {
-            (
-                DataType::Float64,
-                Arc::new(Float64Array::from(c.values.clone())),
-            )
+            DataType::Float64
         };
         fields.push(field_with_unit(&c.name, kind, &c.unit, &c.topic));
-        arrays.push(array);
     }
     let schema = Arc::new(Schema::new(fields));
-    let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| e.to_string())?;
     let props = parquet::file::properties::WriterProperties::builder()
         .set_compression(parquet::basic::Compression::ZSTD(
             parquet::basic::ZstdLevel::default(),
         ))
+        .set_max_row_group_row_count(Some(rows_per_batch.saturating_mul(ROW_GROUP_BATCHES)))
+        // a float column's dictionary holds every distinct value up to 1 MiB per column
+        // before it falls back to plain encoding: 260 columns took 90 MB more at 2 × 10⁵ rows
+        // than at 2 × 10⁴, for a file no smaller
+        .set_dictionary_enabled(false)
         .build();
     let file = std::fs::File::create(path)
-        .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
-    let mut writer = parquet::arrow::ArrowWriter::try_new(file, schema, Some(props))
-        .map_err(|e| e.to_string())?;
-    writer.write(&batch).map_err(|e| e.to_string())?;
-    let file = writer.into_inner().map_err(|e| e.to_string())?;
-    file.sync_all().map_err(|e| e.to_string())
+        .map_err(|e| WriteFailure::Output(format!("cannot create {}: {e}", path.display())))?;
+    let mut writer = parquet::arrow::ArrowWriter::try_new(file, schema.clone(), Some(props))
+        .map_err(|e| out(&e))?;
+    let mut batch: Vec<ExportRow> = Vec::with_capacity(rows_per_batch);
+    let mut count = 0;
+    loop {
+        let row = rows.next_row()?;
+        let end = row.is_none();
+        if let Some(row) = row {
+            batch.push(row);
+        }
+        if !batch.is_empty() && (end || batch.len() == rows_per_batch) {
+            let arrow = batch_of(&schema, rows.columns(), &batch).map_err(|e| out(&e))?;
+            writer.write(&arrow).map_err(|e| out(&e))?;
+            count += batch.len();
+            batch.clear();
+        }
+        if end {
+            break;
+        }
+    }
+    let file = writer.into_inner().map_err(|e| out(&e))?;
+    file.sync_all().map_err(|e| out(&e))?;
+    Ok(count)
 }
 
 /// A CSV field, quoted when it holds a comma, a quote or a line break (RFC 4180).
@@ -311,33 +438,40 @@ fn csv_field(s: &str) -> String {
     }
 }
 
-/// Writes `table` as CSV: a header row, then one row per step; floats in the shortest form
+/// Writes the rows as CSV: a header row, then one row per step; floats in the shortest form
 /// that reads back to the same bits, integers and flags as integers, an empty cell where a
-/// channel has no message at that step.
-fn write_csv(table: &WideTable, path: &Path) -> Result<(), String> {
+/// channel has no message at that step. Returns the row count.
+fn write_csv<M>(rows: &mut RowReader<M>, path: &Path) -> Result<usize, WriteFailure>
+where
+    M: Iterator<Item = Result<mcap::Message<'static>, RecordingError>>,
+{
     let file = std::fs::File::create(path)
-        .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+        .map_err(|e| WriteFailure::Output(format!("cannot create {}: {e}", path.display())))?;
     let mut w = std::io::BufWriter::new(file);
-    let io = |e: std::io::Error| e.to_string();
+    let io = |e: std::io::Error| WriteFailure::Output(e.to_string());
     let mut header = vec!["step".to_string(), "time [s]".to_string()];
-    header.extend(table.columns.iter().map(|c| csv_field(&c.name)));
+    header.extend(rows.columns().iter().map(|c| csv_field(&c.name)));
     writeln!(w, "{}", header.join(",")).map_err(io)?;
+    let integer: Vec<bool> = rows.columns().iter().map(|c| c.integer).collect();
     let mut line = String::new();
-    for (row, (step, time)) in table.steps.iter().zip(&table.time_s).enumerate() {
+    let mut count = 0;
+    while let Some(row) = rows.next_row()? {
         use std::fmt::Write as _;
         line.clear();
-        write!(line, "{step},{time:?}").ok();
-        for c in &table.columns {
+        write!(line, "{},{:?}", row.step, row.time_s).ok();
+        for (cell, &is_integer) in row.values.iter().zip(&integer) {
             line.push(',');
-            match c.values[row] {
-                Some(v) if c.integer => write!(line, "{}", v as i64).ok(),
+            match *cell {
+                Some(v) if is_integer => write!(line, "{}", v as i64).ok(),
                 Some(v) => write!(line, "{v:?}").ok(),
                 None => None,
             };
         }
         line.push('\n');
         w.write_all(line.as_bytes()).map_err(io)?;
+        count += 1;
     }
-    let file = w.into_inner().map_err(|e| e.to_string())?;
-    file.sync_all().map_err(io)
+    let file = w.into_inner().map_err(|e| io(e.into_error()))?;
+    file.sync_all().map_err(io)?;
+    Ok(count)
 }

@@ -32,6 +32,7 @@ pub mod export;
 mod interrupt;
 mod layout_content;
 mod mcap_file;
+pub mod mcap_read;
 mod mcap_sink;
 mod memory_sink;
 pub mod message;

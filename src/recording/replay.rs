@@ -4,6 +4,7 @@
 //! set side by side, see [`super::compare`]). This is the Rerun path for an archived run:
 //! Rerun's own MCAP import shows these messages as struct columns, not as plots.
 
+use super::mcap_read::{MessageFile, RecordingHead};
 use super::message::Layout;
 use super::plan::{Channel, ChannelKey, ChannelPlan, Rate};
 use super::rerun_sink::RerunSink;
@@ -14,30 +15,12 @@ use crate::dof::DOFS_PER_NODE;
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
-/// Reads a whole file.
-pub fn read_file(path: &Path) -> Result<Vec<u8>, RecordingError> {
-    std::fs::read(path).map_err(|e| RecordingError::Io {
-        path: path.to_path_buf(),
-        source: e,
-    })
-}
-
-fn mcap_error(e: impl std::fmt::Display) -> RecordingError {
-    RecordingError::Mcap(e.to_string())
-}
-
-/// Every metadata record of an MCAP file, by name (found by a linear scan, so a file without a
-/// summary section is read too).
+/// Every metadata record of an MCAP file in memory, by name (found by a linear scan, so a
+/// file without a summary section is read too).
 pub fn read_metadata(
     bytes: &[u8],
 ) -> Result<BTreeMap<String, BTreeMap<String, String>>, RecordingError> {
-    let mut out = BTreeMap::new();
-    for record in mcap::read::LinearReader::new(bytes).map_err(mcap_error)? {
-        if let mcap::records::Record::Metadata(m) = record.map_err(mcap_error)? {
-            out.insert(m.name, m.metadata);
-        }
-    }
-    Ok(out)
+    Ok(RecordingHead::from_bytes(bytes)?.metadata)
 }
 
 /// What the run metadata says (the parts a replay needs).
@@ -105,12 +88,15 @@ impl RecordedPlan {
     /// Reads the channel records of `bytes` (a linear scan: a file without a summary is read
     /// too).
     pub fn read(bytes: &[u8], meta: &RunMetadata) -> Result<Self, RecordingError> {
+        Self::from_head(&RecordingHead::from_bytes(bytes)?, meta)
+    }
+
+    /// The plan of a recording from its head (its channels with their plan metadata; channels
+    /// without it, such as `/run/end`, are not planned).
+    pub fn from_head(head: &RecordingHead, meta: &RunMetadata) -> Result<Self, RecordingError> {
         let mut channels: Vec<Channel> = Vec::new();
         let mut channel_of_id = HashMap::new();
-        for record in mcap::read::LinearReader::new(bytes).map_err(mcap_error)? {
-            let mcap::records::Record::Channel(c) = record.map_err(mcap_error)? else {
-                continue;
-            };
+        for c in &head.channels {
             let Some(json) = c.metadata.get(schema::CHANNEL_METADATA) else {
                 continue;
             };
@@ -194,13 +180,14 @@ pub struct ReplayStatistics {
     pub steps: u64,
 }
 
-/// Replays an MCAP recording (bytes) into `sink`.
+/// Replays an MCAP recording — its head and its messages in file order — into `sink`.
 pub(crate) fn replay_into(
-    bytes: &[u8],
+    head: &RecordingHead,
+    messages: impl Iterator<Item = Result<mcap::Message<'static>, RecordingError>>,
     sink: &mut RerunSink,
 ) -> Result<ReplayStatistics, RecordingError> {
-    let meta = RunMetadata::from_records(&read_metadata(bytes)?)?;
-    let recorded = RecordedPlan::read(bytes, &meta)?;
+    let meta = RunMetadata::from_records(&head.metadata)?;
+    let recorded = RecordedPlan::from_head(head, &meta)?;
     let mut info = format!("# {} (replayed from MCAP)\n\n| | |\n|---|---|\n", meta.name);
     for (k, v) in &meta.entries {
         if !matches!(
@@ -240,8 +227,8 @@ pub(crate) fn replay_into(
     sink.start(&recorded.plan, &description)?;
     let mut stats = ReplayStatistics::default();
     let mut newton_step = 0i64;
-    for message in mcap::MessageStream::new(bytes).map_err(mcap_error)? {
-        let message = message.map_err(mcap_error)?;
+    for message in messages {
+        let message = message?;
         stats.messages += 1;
         if message.channel.topic == schema::RUN_END_TOPIC {
             let text = cdr::decode_string(&message.data).map_err(|e| RecordingError::Decode {
@@ -269,13 +256,14 @@ pub(crate) fn replay_into(
     Ok(stats)
 }
 
-/// Replays the MCAP file `mcap_path` into a new `.rrd` file `rrd_path`.
+/// Replays the MCAP file `mcap_path` into a new `.rrd` file `rrd_path`, streaming the file
+/// (see [`super::mcap_read`]).
 pub fn replay(mcap_path: &Path, rrd_path: &Path) -> Result<ReplayStatistics, RecordingError> {
-    let bytes = read_file(mcap_path)?;
-    let meta = RunMetadata::from_records(&read_metadata(&bytes)?)?;
+    let head = RecordingHead::from_file(mcap_path)?;
+    let meta = RunMetadata::from_records(&head.metadata)?;
     let rec = open_rrd(rrd_path, &format!("{}/replay", meta.name), &meta.name)?;
     let mut sink = RerunSink::new(rec, "", super::settings::DEFAULT_BLOCK_STEPS, None);
-    let stats = replay_into(&bytes, &mut sink)?;
+    let stats = replay_into(&head, MessageFile::open(mcap_path)?, &mut sink)?;
     sink.finish()?;
     Ok(stats)
 }
