@@ -45,6 +45,11 @@ const DRAWING_CHUNK_BYTES: usize = 4 << 20;
 const DURABLE_FLUSH_INTERVAL: std::time::Duration = std::time::Duration::from_secs(10);
 /// Streaming live, everything buffered is sent at least this often (wall time).
 const LIVE_FLUSH_INTERVAL: std::time::Duration = std::time::Duration::from_millis(250);
+/// Everything buffered is sent once when the run is this fraction of its planned steps from
+/// its end (1/`TAIL_FRACTION`), so that what is left to encode after the last step — the
+/// process's tail, when the solver is done and the `.rrd` is not — is that last part of the
+/// run instead of up to a chunk per entity (≈ a fifth of the main job's `.rrd`).
+const TAIL_FRACTION: i64 = 16;
 
 /// What a channel's values feed in the 3-D view.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -104,6 +109,8 @@ pub struct RerunSink {
     /// went away) never holds the run.
     live: bool,
     last_flush: std::time::Instant,
+    /// The step at which everything is sent once before the end (see [`TAIL_FRACTION`]).
+    tail_flush_step: Option<i64>,
     /// Bytes of values and times buffered in `entities`.
     buffered_bytes: usize,
     /// The `.rrd` file sink of the stream, whose write errors are checked at every block.
@@ -152,6 +159,7 @@ impl RerunSink {
             send_blueprint: true,
             live,
             last_flush: std::time::Instant::now(),
+            tail_flush_step: None,
             buffered_bytes: 0,
             file: None,
             finished: false,
@@ -371,6 +379,12 @@ impl Sink for RerunSink {
     }
 
     fn start(&mut self, plan: &ChannelPlan, run: &RunDescription) -> Result<(), RecordingError> {
+        self.tail_flush_step = run
+            .metadata
+            .get("planned_steps")
+            .and_then(|n| n.parse::<i64>().ok())
+            .filter(|&n| n >= 2 * TAIL_FRACTION)
+            .map(|n| n - n / TAIL_FRACTION);
         self.nodes = plan.nodes;
         self.part_stride = plan.dof_order.len();
         let drawn = self.nodes > 0 && run.node_positions_m.len() == self.nodes;
@@ -601,6 +615,10 @@ impl Sink for RerunSink {
             views.end_step();
         }
         self.last_index = Some(*index);
+        if self.tail_flush_step.is_some_and(|at| index.step >= at) {
+            self.tail_flush_step = None;
+            return self.flush();
+        }
         self.maybe_flush()
     }
 
