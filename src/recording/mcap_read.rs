@@ -100,31 +100,14 @@ impl RecordingHead {
     /// The head from the summary section, or `None` when the file has none (or one without
     /// channels, or one that does not read: the scan then decides).
     pub fn from_summary(path: &Path) -> Result<Option<Self>, RecordingError> {
-        let mut file = File::open(path).map_err(|e| io_error(path, e))?;
-        let mut reader = SummaryReader::new();
-        while let Some(event) = reader.next_event() {
-            let Ok(event) = event else {
-                return Ok(None);
-            };
-            match event {
-                SummaryReadEvent::ReadRequest(need) => {
-                    let n = file
-                        .read(reader.insert(need))
-                        .map_err(|e| io_error(path, e))?;
-                    reader.notify_read(n);
-                }
-                SummaryReadEvent::SeekRequest(to) => {
-                    let at = file.seek(to).map_err(|e| io_error(path, e))?;
-                    reader.notify_seeked(at);
-                }
-            }
-        }
-        let Some(summary) = reader.finish() else {
+        let Some(summary) = read_summary(path)? else {
             return Ok(None);
         };
         if summary.channels.is_empty() {
             return Ok(None);
         }
+        let mut file = File::open(path).map_err(|e| io_error(path, e))?;
+        let file_bytes = file.metadata().map_err(|e| io_error(path, e))?.len();
         let mut head = Self::default();
         for channel in summary.channels.values() {
             head.channels.push(ChannelRecord {
@@ -134,6 +117,10 @@ impl RecordingHead {
             });
         }
         for index in &summary.metadata_indexes {
+            // an index pointing past the end (a damaged summary) sends the reading to the scan
+            if index.offset.saturating_add(index.length) > file_bytes {
+                return Ok(None);
+            }
             let length = usize::try_from(index.length).map_err(|e| mcap_error(path, e))?;
             let mut record = vec![0u8; length];
             file.seek(SeekFrom::Start(index.offset))
@@ -174,6 +161,32 @@ impl RecordingHead {
         }
         Ok(head.sorted())
     }
+}
+
+/// The summary section of the MCAP file `path` (read from its end: the footer, then the
+/// summary's records), or `None` when the file has none or it does not read (a file cut off
+/// by a crash). Only the I/O error of opening or reading the file is an error.
+pub fn read_summary(path: &Path) -> Result<Option<mcap::Summary>, RecordingError> {
+    let mut file = File::open(path).map_err(|e| io_error(path, e))?;
+    let mut reader = SummaryReader::new();
+    while let Some(event) = reader.next_event() {
+        let Ok(event) = event else {
+            return Ok(None);
+        };
+        match event {
+            SummaryReadEvent::ReadRequest(need) => {
+                let n = file
+                    .read(reader.insert(need))
+                    .map_err(|e| io_error(path, e))?;
+                reader.notify_read(n);
+            }
+            SummaryReadEvent::SeekRequest(to) => {
+                let at = file.seek(to).map_err(|e| io_error(path, e))?;
+                reader.notify_seeked(at);
+            }
+        }
+    }
+    Ok(reader.finish())
 }
 
 /// The messages of a recording, in file order, read from the file a buffer at a time.

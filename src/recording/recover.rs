@@ -16,6 +16,7 @@
 //! run was recovered.
 
 use super::cdr;
+use super::mcap_read::{read_summary, MessageFile};
 use super::schema;
 use super::RecordingError;
 use mcap::records::{MessageHeader, Metadata, Record};
@@ -23,7 +24,7 @@ use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use rerun::external::re_log_encoding::{CrateVersion, DecoderApp, Encoder, EncodingOptions};
 use std::collections::BTreeMap;
 use std::fs::File;
-use std::io::{BufReader, BufWriter, Write};
+use std::io::{BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 
 /// What recovery did to one file.
@@ -165,14 +166,17 @@ fn file_size(path: &Path) -> u64 {
     std::fs::metadata(path).map(|m| m.len()).unwrap_or(0)
 }
 
-/// Whether the standard reader opens the whole file: summary present, every message readable.
-fn mcap_is_complete(bytes: &[u8]) -> bool {
-    if !matches!(mcap::Summary::read(bytes), Ok(Some(_))) {
-        return false;
-    }
-    match mcap::MessageStream::new(bytes) {
-        Ok(stream) => stream.into_iter().all(|m| m.is_ok()),
-        Err(_) => false,
+/// The file's message count when the standard reader opens the whole file (summary present,
+/// every message readable), streamed; `None` when it does not.
+fn complete_mcap_messages(path: &Path) -> Result<Option<u64>, RecordingError> {
+    let Some(summary) = read_summary(path)? else {
+        return Ok(None);
+    };
+    let mut messages = MessageFile::open(path)?;
+    if messages.all(|m| m.is_ok()) {
+        Ok(Some(summary.stats.map_or(0, |s| s.message_count)))
+    } else {
+        Ok(None)
     }
 }
 
@@ -187,14 +191,10 @@ struct McapSalvage {
 
 /// Recovers one MCAP file (see the [module documentation](self)).
 pub fn recover_mcap(path: &Path) -> Result<RecoveredFile, RecordingError> {
-    let bytes = std::fs::read(path).map_err(|e| io_error(path, e))?;
-    let bytes_before = bytes.len() as u64;
-    if mcap_is_complete(&bytes) {
-        let messages = mcap::Summary::read(&bytes)
-            .ok()
-            .flatten()
-            .and_then(|s| s.stats)
-            .map_or(0, |s| s.message_count);
+    let bytes_before = std::fs::metadata(path)
+        .map_err(|e| io_error(path, e))?
+        .len();
+    if let Some(messages) = complete_mcap_messages(path)? {
         return Ok(RecoveredFile {
             path: path.to_path_buf(),
             action: RecoveryAction::AlreadyComplete,
@@ -206,7 +206,7 @@ pub fn recover_mcap(path: &Path) -> Result<RecoveredFile, RecordingError> {
         });
     }
     let temporary = temporary_beside(path);
-    let result = salvage_mcap(path, &bytes, &temporary);
+    let result = salvage_mcap(path, bytes_before, &temporary);
     let salvage = match result {
         Ok(s) => s,
         Err(e) => {
@@ -214,7 +214,6 @@ pub fn recover_mcap(path: &Path) -> Result<RecoveredFile, RecordingError> {
             return Err(e);
         }
     };
-    drop(bytes);
     let damaged = swap_in(path, &temporary)?;
     Ok(RecoveredFile {
         path: path.to_path_buf(),
@@ -230,11 +229,17 @@ pub fn recover_mcap(path: &Path) -> Result<RecoveredFile, RecordingError> {
     })
 }
 
+/// Reads the damaged file `path` (`source_bytes` long) a buffer at a time and writes what is
+/// whole of it to `temporary`.
 fn salvage_mcap(
     path: &Path,
-    bytes: &[u8],
+    source_bytes: u64,
     temporary: &Path,
 ) -> Result<McapSalvage, RecordingError> {
+    let mut source =
+        BufReader::with_capacity(1 << 20, File::open(path).map_err(|e| io_error(path, e))?);
+    let source_len = usize::try_from(source_bytes).unwrap_or(usize::MAX);
+    let mut consumed = 0usize;
     let file = File::create(temporary).map_err(|e| io_error(temporary, e))?;
     let mut writer: Option<mcap::Writer<BufWriter<File>>> = None;
     let mut file = Some(file);
@@ -270,11 +275,10 @@ fn salvage_mcap(
             // the limit also bounds a chunk's decompressed size, which can exceed the size of
             // a damaged file that holds one chunk (4 MiB chunks compress about 3x); a garbage
             // length (the u64::MAX a killed writer leaves) is refused either way
-            .with_record_length_limit(bytes.len().max(RECORD_LENGTH_LIMIT))
+            .with_record_length_limit(source_len.max(RECORD_LENGTH_LIMIT))
             .with_validate_chunk_crcs(true)
             .with_prevalidate_chunk_crcs(true),
     );
-    let mut rest = bytes;
     let mut salvage = McapSalvage {
         messages: 0,
         stopped: "the end of the file".into(),
@@ -295,10 +299,13 @@ fn salvage_mcap(
         };
         match event {
             LinearReadEvent::ReadRequest(need) => {
-                let n = need.min(rest.len());
-                reader.insert(n).copy_from_slice(&rest[..n]);
+                // never more room than the file has left (a garbage length asks for GBs)
+                let want = need.min(source_len - consumed);
+                let n = source
+                    .read(reader.insert(want))
+                    .map_err(|e| io_error(path, e))?;
                 reader.notify_read(n);
-                rest = &rest[n..];
+                consumed += n;
             }
             LinearReadEvent::Record { data, opcode } => {
                 let record = match mcap::parse_record(opcode, data) {
@@ -384,10 +391,10 @@ fn salvage_mcap(
     let Some(mut writer) = writer else {
         return Err(mcap_error(path, "nothing readable"));
     };
-    if salvage.messages == 0 && bytes.len() < 8 {
+    if salvage.messages == 0 && source_len < 8 {
         return Err(mcap_error(path, "not an MCAP file (too short)"));
     }
-    write_recovery_end(&mut writer, &salvage, bytes.len(), temporary)?;
+    write_recovery_end(&mut writer, &salvage, source_len, temporary)?;
     writer.finish().map_err(out)?;
     let mut inner = writer.into_inner();
     inner.flush().map_err(|e| io_error(temporary, e))?;
