@@ -21,7 +21,7 @@ use super::similitude::RAYLEIGH_COLLAPSE_FACTOR;
 pub const END_TIME_SLACK: f64 = 1e-9;
 
 /// A minimum is a collapse, and loses energy, when the preceding maximum radius is at least this
-/// many times the minimum radius [ours]. The empirical per-pulse loss describes the pressure
+/// many times the minimum radius \[ours\]. The empirical per-pulse loss describes the pressure
 /// pulse radiated by a violent collapse; a gently oscillating, spent bubble radiates next to
 /// nothing, and taking the same fraction of its gas energy at every shallow dip would shrink it
 /// to nothing within a few dips.

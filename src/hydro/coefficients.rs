@@ -18,7 +18,7 @@
 //!   (0.65 for a smooth cylinder at post-critical Rn, DNV; Roshko 1961 measured 0.7 above
 //!   Rn = 3.5·10⁶) and the wake amplification factor ψ(KC) of [`wake_amplification`]
 //!   (*verify* against the original). Beyond KC = 12, where DNV gives only a graph tending to the
-//!   steady-flow value, ψ is held at its KC = 12 value [ours]; hull whipping never comes near
+//!   steady-flow value, ψ is held at its KC = 12 value \[ours\]; hull whipping never comes near
 //!   KC = 12 (it would need relative amplitudes of about 2D).
 //!
 //! The Stokes–Wang drag force is linear in the velocity (C_d ∝ 1/KC), so in the attached regime

@@ -478,7 +478,7 @@ impl Views<'_> {
 /// `compare/a/`).
 ///
 /// Left: the 3-D experiment (tabbed with the run description). Right, in tabs:
-/// - the study's own tab (see [`StudyLayout`]);
+/// - the study's own tab (see `StudyLayout`);
 /// - **Response**: the modal coordinates (one series per mode), the bubble radius, the vertical
 ///   bending moment M(x) along the hull at the current time, the energy ledger, the energy
 ///   dissipated per mechanism and the balance error on its own panel;

@@ -6,7 +6,7 @@
 //! by name.
 //!
 //! The plan is plain data (serde), stored with each MCAP channel, so a replay rebuilds the
-//! same entities from the file alone. [`super::sampler::Sampler`] computes the values.
+//! same entities from the file alone. `sampler::Sampler` computes the values.
 
 use super::context::RecordingContext;
 use super::message::{identifier, type_identifier, unique, Field, MessageDef, Part, Wire};

@@ -1,7 +1,7 @@
 //! Parameter sweeps: a sweep file names a base (a run config, or a study file and one of its
 //! cases) and parameters by config path; every point runs as one case through the study
 //! runner, locally on all cores or as a Slurm job array, and `--collect` gathers one table
-//! (CSV and Parquet) and its figures. See [`file`] for the format and [`store`] for the folder.
+//! (CSV and Parquet) and its figures. See [`mod@file`] for the format and [`store`] for the folder.
 
 pub mod cli;
 pub mod collect;
