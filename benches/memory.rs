@@ -4,6 +4,8 @@
 //! between the two lengths (target: < 10 MB).
 //!
 //! `cargo bench --bench memory`. Environment: `WHIPSIM_MEMORY_STEPS` (default `100000,1000000`),
+//! `WHIPSIM_MEMORY_REPEATS` (runs per length, interleaved, default 3; the growth is reported
+//! per repeat with its median),
 //! `WHIPSIM_MEMORY_LEVELS` (default `none,summary,steps,full`), `WHIPSIM_MEMORY_ELEMENTS` (beam
 //! elements of the uniform hull, default 4 = 30 DOF: at 10⁶ steps the `full` files are already
 //! gigabytes), `WHIPSIM_MEMORY_DIR` (scratch folder, default the system temp folder; each run's
@@ -147,29 +149,62 @@ fn main() {
         "peak RSS of `dry_whipping` on a uniform beam of {elements} elements ({} DOF), Δt = {DT_S} s",
         6 * (elements + 1)
     );
+    let repeats: usize = std::env::var("WHIPSIM_MEMORY_REPEATS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(3)
+        .max(1);
+    println!(
+        "each length run {repeats} times, interleaved (WHIPSIM_MEMORY_REPEATS): the peak of a run \
+         is the largest of a fluctuating quantity (queues, chunks in flight), so one run says little"
+    );
     println!(
         "{:<8} {:>9} {:>12} {:>9} {:>12}",
         "level", "steps", "peak RSS MB", "wall s", "files MB"
     );
     for level in &levels {
-        let mut peaks = Vec::new();
-        for &n in &steps {
-            let (rss, wall, bytes) = measure(&scratch, elements, n, level);
-            println!(
-                "{level:<8} {n:>9} {rss:>12.1} {wall:>9.1} {:>12.1}",
-                bytes as f64 / 1e6
-            );
-            peaks.push(rss);
-        }
-        if let (Some(first), Some(last)) = (peaks.first(), peaks.last()) {
-            if peaks.len() > 1 {
+        // peaks[length][repeat]
+        let mut peaks: Vec<Vec<f64>> = vec![Vec::new(); steps.len()];
+        for _ in 0..repeats {
+            for (k, &n) in steps.iter().enumerate() {
+                let (rss, wall, bytes) = measure(&scratch, elements, n, level);
                 println!(
-                    "{level:<8} growth {:>+.1} MB from {} to {} steps (target < 10 MB)",
-                    last - first,
-                    steps[0],
-                    steps[steps.len() - 1]
+                    "{level:<8} {n:>9} {rss:>12.1} {wall:>9.1} {:>12.1}",
+                    bytes as f64 / 1e6
                 );
+                peaks[k].push(rss);
             }
         }
+        if steps.len() > 1 {
+            let (first, last) = (&peaks[0], &peaks[steps.len() - 1]);
+            let mut growth: Vec<f64> = first.iter().zip(last).map(|(a, b)| b - a).collect();
+            growth.sort_by(f64::total_cmp);
+            println!(
+                "{level:<8} growth from {} to {} steps, per repeat: median {:+.1} MB (min {:+.1}, max {:+.1}); \
+                 median peaks {:.1} -> {:.1} MB (target: growth < 10 MB)",
+                steps[0],
+                steps[steps.len() - 1],
+                median(&growth),
+                growth[0],
+                growth[growth.len() - 1],
+                median(first),
+                median(last),
+            );
+        }
+    }
+}
+
+/// The median of `values` (the mean of the middle two for an even count).
+fn median(values: &[f64]) -> f64 {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n == 0 {
+        return f64::NAN;
+    }
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
     }
 }
