@@ -7,6 +7,7 @@
 //! as modal damping) and [`DenseTangent`] (a dense LU, the reference and the thesis' method).
 
 mod banded;
+mod block_inverse;
 mod dense;
 pub mod lanes;
 mod symmetric_band;
