@@ -267,6 +267,18 @@ fn export_parquet_and_csv_match_the_mcap_values() {
         }
     }
 
+    // a file cut off in its middle (a killed run not yet recovered): the error names the file
+    // once and says what to do
+    let cut = root.join("cut.mcap");
+    let bytes = std::fs::read(&mcap).unwrap();
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    let err = export(&cut, ExportFormat::Csv, Some(&root.join("cut.csv")))
+        .unwrap_err()
+        .to_string();
+    assert_eq!(err.matches("cut.mcap").count(), 1, "{err}");
+    assert!(err.contains("whipsim recover"), "{err}");
+    assert!(!root.join("cut.csv").exists(), "no partial table");
+
     // a folder without run.mcap: the error names it
     let err = export(&root, ExportFormat::Csv, None)
         .unwrap_err()

@@ -51,7 +51,7 @@ pub enum ExportError {
         path: PathBuf,
     },
     /// The MCAP file could not be read or decoded.
-    #[error("{}: {source}", path.display())]
+    #[error("{}", named(path, source))]
     Read {
         /// The MCAP file.
         path: PathBuf,
@@ -66,6 +66,17 @@ pub enum ExportError {
         /// What went wrong.
         reason: String,
     },
+}
+
+/// `source` with the file's path in front, unless it names the file already.
+fn named(path: &Path, source: &RecordingError) -> String {
+    let text = source.to_string();
+    let shown = path.display().to_string();
+    if text.contains(&shown) {
+        text
+    } else {
+        format!("{shown}: {text}")
+    }
 }
 
 /// One column of the wide table.

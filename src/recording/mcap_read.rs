@@ -44,8 +44,17 @@ pub struct RecordingHead {
     pub channels: Vec<ChannelRecord>,
 }
 
+/// What a reader error says, with the file; a file that ends inside a record (a run killed or
+/// stopped by a full disk before it closed its files) gets the way out.
 fn mcap_error(path: &Path, e: impl std::fmt::Display) -> RecordingError {
-    RecordingError::Mcap(format!("{}: {e}", path.display()))
+    let text = e.to_string();
+    let hint = if text.contains("ended in the middle of a record") {
+        " (the file is cut off: a run that was killed or ran out of disk before closing it; \
+         `whipsim recover` on its folder rewrites it readable up to its last whole chunk)"
+    } else {
+        ""
+    };
+    RecordingError::Mcap(format!("{}: {text}{hint}", path.display()))
 }
 
 fn io_error(path: &Path, source: std::io::Error) -> RecordingError {
