@@ -81,11 +81,76 @@ impl Comparison {
     }
 }
 
-/// The step-level values of one recorded step: `(group, label) → value`.
+/// Every `(group, label)` of the step-rate channels of both runs, numbered once: a step's
+/// values are then a vector over these keys instead of a map of strings.
+#[derive(Default)]
+struct Keys {
+    of: HashMap<(String, String), usize>,
+    /// Per key: its group's number and its label.
+    key_group: Vec<usize>,
+    key_label: Vec<String>,
+    /// Group paths by number.
+    groups: Vec<String>,
+    group_of: HashMap<String, usize>,
+}
+
+impl Keys {
+    fn key(&mut self, group: &str, label: &str) -> usize {
+        if let Some(&k) = self.of.get(&(group.to_string(), label.to_string())) {
+            return k;
+        }
+        let g = match self.group_of.get(group) {
+            Some(&g) => g,
+            None => {
+                self.groups.push(group.to_string());
+                self.group_of
+                    .insert(group.to_string(), self.groups.len() - 1);
+                self.groups.len() - 1
+            }
+        };
+        let k = self.key_group.len();
+        self.of.insert((group.to_string(), label.to_string()), k);
+        self.key_group.push(g);
+        self.key_label.push(label.to_string());
+        k
+    }
+
+    /// Per channel of `plan`: (value offset, key) of every label of its groups; empty for
+    /// per-iteration channels.
+    fn targets(&mut self, plan: &RecordedPlan) -> Vec<Vec<(usize, usize)>> {
+        plan.plan
+            .channels
+            .iter()
+            .map(|channel| {
+                if channel.rate != Rate::Step {
+                    return Vec::new();
+                }
+                let mut out = Vec::new();
+                for g in &channel.groups {
+                    for (k, label) in g.labels.iter().enumerate() {
+                        out.push((g.start + k, self.key(&g.path, label)));
+                    }
+                }
+                out
+            })
+            .collect()
+    }
+
+    fn name(&self, key: usize) -> String {
+        format!(
+            "{}:{}",
+            self.groups[self.key_group[key]], self.key_label[key]
+        )
+    }
+}
+
+/// The step-level values of one recorded step, by key ([`Keys`]); `present[k]`: whether the
+/// step has a value for key k.
 struct StepBundle {
     step: i64,
     time_s: f64,
-    values: HashMap<(String, String), f64>,
+    values: Vec<f64>,
+    present: Vec<bool>,
 }
 
 /// Reads a recording step by step (a step ends with its `/newton/step` message), streaming
@@ -93,14 +158,23 @@ struct StepBundle {
 struct StepReader {
     stream: MessageFile,
     recorded: RecordedPlan,
+    /// Per plan channel: (value offset, key).
+    targets: Vec<Vec<(usize, usize)>>,
+    keys: usize,
     current: Option<StepBundle>,
 }
 
 impl StepReader {
-    fn new(path: &Path, head: &RecordingHead, meta: &RunMetadata) -> Result<Self, RecordingError> {
+    fn new(
+        path: &Path,
+        recorded: RecordedPlan,
+        targets: Vec<Vec<(usize, usize)>>,
+    ) -> Result<Self, RecordingError> {
         Ok(Self {
             stream: MessageFile::open(path)?,
-            recorded: RecordedPlan::from_head(head, meta)?,
+            recorded,
+            targets,
+            keys: 0,
             current: None,
         })
     }
@@ -115,16 +189,17 @@ impl StepReader {
             if channel.rate != Rate::Step {
                 continue;
             }
+            let keys = self.keys;
             let bundle = self.current.get_or_insert_with(|| StepBundle {
                 step: message.sequence as i64,
                 time_s: message.log_time as f64 * 1e-9,
-                values: HashMap::new(),
+                values: vec![0.0; keys],
+                present: vec![false; keys],
             });
-            for g in &channel.groups {
-                for (k, label) in g.labels.iter().enumerate() {
-                    if let Some(&v) = values.get(g.start + k) {
-                        bundle.values.insert((g.path.clone(), label.clone()), v);
-                    }
+            for &(offset, key) in &self.targets[c] {
+                if let Some(&v) = values.get(offset) {
+                    bundle.values[key] = v;
+                    bundle.present[key] = true;
                 }
             }
             if channel.key == ChannelKey::NewtonStep {
@@ -141,8 +216,8 @@ struct Accumulator {
     peak_difference: f64,
     sum_squares: f64,
     count: u64,
-    worst: Option<(String, i64)>,
-    labels: std::collections::BTreeSet<String>,
+    /// The key and step of the largest difference.
+    worst: Option<(usize, i64)>,
 }
 
 /// Compares recordings `a` and `b` (MCAP files); with `rrd`, writes both into one `.rrd`
@@ -152,11 +227,24 @@ pub fn compare(a: &Path, b: &Path, rrd: Option<&Path>) -> Result<Comparison, Rec
     let head_b = RecordingHead::from_file(b)?;
     let meta_a = RunMetadata::from_records(&head_a.metadata)?;
     let meta_b = RunMetadata::from_records(&head_b.metadata)?;
-    let mut reader_a = StepReader::new(a, &head_a, &meta_a)?;
-    let mut reader_b = StepReader::new(b, &head_b, &meta_b)?;
-    let mut groups: BTreeMap<String, Accumulator> = BTreeMap::new();
-    let mut only_a = std::collections::BTreeSet::new();
-    let mut only_b = std::collections::BTreeSet::new();
+    let (plan_a, plan_b) = (
+        RecordedPlan::from_head(&head_a, &meta_a)?,
+        RecordedPlan::from_head(&head_b, &meta_b)?,
+    );
+    let mut keys = Keys::default();
+    let (targets_a, targets_b) = (keys.targets(&plan_a), keys.targets(&plan_b));
+    let key_count = keys.key_group.len();
+    let mut reader_a = StepReader::new(a, plan_a, targets_a)?;
+    let mut reader_b = StepReader::new(b, plan_b, targets_b)?;
+    reader_a.keys = key_count;
+    reader_b.keys = key_count;
+    let mut accumulators: Vec<Accumulator> = (0..keys.groups.len())
+        .map(|_| Accumulator::default())
+        .collect();
+    // per key: seen in both runs at a common step, only in a, only in b
+    let mut in_both = vec![false; key_count];
+    let mut only_a = vec![false; key_count];
+    let mut only_b = vec![false; key_count];
     let (mut count_a, mut count_b, mut common) = (0usize, 0usize, 0usize);
     let mut max_offset = 0.0f64;
     let mut next_a = reader_a.next_step()?;
@@ -176,28 +264,24 @@ pub fn compare(a: &Path, b: &Path, rrd: Option<&Path>) -> Result<Comparison, Rec
         }
         common += 1;
         max_offset = max_offset.max((sa.time_s - sb.time_s).abs());
-        for ((group, label), &va) in &sa.values {
-            match sb.values.get(&(group.clone(), label.clone())) {
-                Some(&vb) => {
-                    let acc = groups.entry(group.clone()).or_default();
+        for key in 0..key_count {
+            match (sa.present[key], sb.present[key]) {
+                (true, true) => {
+                    let (va, vb) = (sa.values[key], sb.values[key]);
+                    let acc = &mut accumulators[keys.key_group[key]];
                     let d = va - vb;
                     acc.peak_a = acc.peak_a.max(va.abs());
                     if d.abs() > acc.peak_difference || (d.is_nan() && acc.worst.is_none()) {
                         acc.peak_difference = d.abs();
-                        acc.worst = Some((label.clone(), sa.step));
+                        acc.worst = Some((key, sa.step));
                     }
                     acc.sum_squares += d * d;
                     acc.count += 1;
-                    acc.labels.insert(label.clone());
+                    in_both[key] = true;
                 }
-                None => {
-                    only_a.insert(format!("{group}:{label}"));
-                }
-            }
-        }
-        for key in sb.values.keys() {
-            if !sa.values.contains_key(key) {
-                only_b.insert(format!("{}:{}", key.0, key.1));
+                (true, false) => only_a[key] = true,
+                (false, true) => only_b[key] = true,
+                (false, false) => {}
             }
         }
         next_a = reader_a.next_step()?;
@@ -213,16 +297,19 @@ pub fn compare(a: &Path, b: &Path, rrd: Option<&Path>) -> Result<Comparison, Rec
         next_b = reader_b.next_step()?;
         count_b += next_b.is_some() as usize;
     }
-    let comparison = Comparison {
-        a: meta_a.name.clone(),
-        b: meta_b.name.clone(),
-        steps: (count_a, count_b, common),
-        max_time_offset_s: max_offset,
-        groups: groups
-            .into_iter()
-            .map(|(group, acc)| GroupDifference {
-                group,
-                channels: acc.labels.len(),
+    let mut groups: BTreeMap<String, GroupDifference> = BTreeMap::new();
+    for (g, acc) in accumulators.into_iter().enumerate() {
+        let channels = (0..key_count)
+            .filter(|&k| keys.key_group[k] == g && in_both[k])
+            .count();
+        if channels == 0 {
+            continue; // no value compared (only in one run)
+        }
+        groups.insert(
+            keys.groups[g].clone(),
+            GroupDifference {
+                group: keys.groups[g].clone(),
+                channels,
                 peak_a: acc.peak_a,
                 peak_difference: acc.peak_difference,
                 rms_difference: if acc.count > 0 {
@@ -230,11 +317,25 @@ pub fn compare(a: &Path, b: &Path, rrd: Option<&Path>) -> Result<Comparison, Rec
                 } else {
                     0.0
                 },
-                worst: acc.worst,
-            })
-            .collect(),
-        only_in_a: only_a.into_iter().collect(),
-        only_in_b: only_b.into_iter().collect(),
+                worst: acc.worst.map(|(k, step)| (keys.key_label[k].clone(), step)),
+            },
+        );
+    }
+    let names = |flags: &[bool]| -> Vec<String> {
+        let set: std::collections::BTreeSet<String> = (0..key_count)
+            .filter(|&k| flags[k])
+            .map(|k| keys.name(k))
+            .collect();
+        set.into_iter().collect()
+    };
+    let comparison = Comparison {
+        a: meta_a.name.clone(),
+        b: meta_b.name.clone(),
+        steps: (count_a, count_b, common),
+        max_time_offset_s: max_offset,
+        groups: groups.into_values().collect(),
+        only_in_a: names(&only_a),
+        only_in_b: names(&only_b),
     };
     if let Some(path) = rrd {
         let id = format!("compare/{}-vs-{}", meta_a.name, meta_b.name);
