@@ -199,6 +199,9 @@ impl ThreadedSink {
             return Ok(());
         }
         self.finished = true;
+        // closed without a start on the thread (a run refused before it): open the gate, so
+        // the MCAP file never waits for a start that is not coming
+        let _opener = self.start_gate.clone().map(OpenOnDrop);
         if let Some(mut inner) = self.idle.take() {
             // never started: nothing was queued
             return inner.finish();
@@ -244,8 +247,11 @@ impl Sink for ThreadedSink {
         let Some(mut inner) = self.idle.take() else {
             return Ok(());
         };
-        if self.start_gate.is_some() {
-            self.spawn(inner)?;
+        if let Some(gate) = self.start_gate.clone() {
+            if let Err(e) = self.spawn(inner) {
+                gate.open(); // no start is coming: the MCAP file must not wait for one
+                return Err(e);
+            }
             self.batch
                 .ops
                 .push(Op::Start(Box::new((plan.clone(), run.clone()))));
