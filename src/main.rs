@@ -270,9 +270,25 @@ fn recover(path: &std::path::Path, json: bool) -> Result<()> {
     use whipsim::recording::recover::RecoveryAction;
     let files = whipsim::recording::recover::recover(path)
         .with_context(|| format!("recovering {}", path.display()))?;
+    let failed = files
+        .iter()
+        .filter(|f| matches!(f.action, RecoveryAction::Unrecoverable { .. }))
+        .count();
+    let outcome = || {
+        if failed == 0 {
+            Ok(())
+        } else {
+            Err(anyhow::anyhow!(
+                "{failed} of {} file(s) under {} could not be recovered (left as they were; \
+                 see above)",
+                files.len(),
+                path.display()
+            ))
+        }
+    };
     if json {
         println!("{}", serde_json::to_string_pretty(&files)?);
-        return Ok(());
+        return outcome();
     }
     for f in &files {
         match &f.action {
@@ -293,9 +309,12 @@ fn recover(path: &std::path::Path, json: bool) -> Result<()> {
                     damaged.display()
                 );
             }
+            RecoveryAction::Unrecoverable { reason } => {
+                println!("failed    {}: {reason}", f.path.display())
+            }
         }
     }
-    Ok(())
+    outcome()
 }
 
 /// Builds a scenario within the size limit, announcing a large model's cost first.
@@ -415,6 +434,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             Ok(())
         }
         Some(Command::Replay { mcap, rrd }) => {
+            whipsim::recording::check_output_file("--rrd", &rrd, &[&mcap])?;
             let stats = whipsim::recording::replay::replay(&mcap, &rrd)?;
             println!("wrote {} ({stats:?})", rrd.display());
             Ok(())
@@ -424,6 +444,10 @@ fn dispatch(cli: Cli) -> Result<()> {
             format,
             out,
         }) => {
+            if let (Some(out), Ok(input)) = (&out, whipsim::recording::export::mcap_path(&run_dir))
+            {
+                whipsim::recording::check_output_file("--out", out, &[&input])?;
+            }
             let stats = whipsim::recording::export::export(&run_dir, format, out.as_deref())?;
             println!(
                 "wrote {} ({} rows, {} columns)",
@@ -437,6 +461,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             // a case folder stands for its run.mcap, as for export and replay
             let a = whipsim::recording::export::mcap_path(&a)?;
             let b = whipsim::recording::export::mcap_path(&b)?;
+            whipsim::recording::check_output_file("--rrd", &rrd, &[&a, &b])?;
             let comparison = whipsim::recording::compare::compare(&a, &b, Some(&rrd))?;
             print!("{}", comparison.table());
             println!("overlay: {}", rrd.display());

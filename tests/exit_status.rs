@@ -175,3 +175,63 @@ fn command_line_values_out_of_range_are_bad_input_and_name_the_option() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `replay`, `export` and `compare` create their output file: given the archive they read (or
+/// another run's archive) as the output, they used to overwrite it with the .rrd or the
+/// table. They refuse it now as bad input, naming the option, and the archive stays as it was.
+#[test]
+fn replay_export_and_compare_refuse_to_write_over_an_archive() {
+    let dir = work_dir("overwrite");
+    let config = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/studies/uniform_beam.toml"
+    ))
+    .expect("uniform_beam.toml")
+    .replace("duration_s = 2.0", "duration_s = 0.005");
+    std::fs::write(dir.join("beam.toml"), config).expect("write config");
+    for _ in 0..2 {
+        let (status, stderr) = whipsim_in(
+            &dir,
+            &[
+                "run",
+                "--config",
+                "beam.toml",
+                "--record",
+                "summary",
+                "--no-plots",
+            ],
+        );
+        assert_eq!(status, Some(0), "{stderr}");
+    }
+    let case = "recordings/uniform_beam/run-0001/run";
+    let archive = dir.join(case).join("run.mcap");
+    let other = "recordings/uniform_beam/run-0002/run/run.mcap";
+    let before = std::fs::read(&archive).expect("run.mcap");
+    let mcap = format!("{case}/run.mcap");
+    for (args, option) in [
+        (vec!["replay", "--rrd", &mcap, &mcap], "`--rrd`"),
+        (vec!["replay", "--rrd", other, &mcap], "`--rrd`"),
+        (
+            vec!["export", "--format", "csv", case, "--out", &mcap],
+            "`--out`",
+        ),
+        (vec!["compare", case, case, "--rrd", &mcap], "`--rrd`"),
+    ] {
+        let (status, stderr) = whipsim_in(&dir, &args);
+        assert_eq!(status, Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(option) && stderr.contains("would destroy"),
+            "{args:?}: {stderr}"
+        );
+        assert_eq!(
+            std::fs::read(&archive).expect("run.mcap"),
+            before,
+            "{args:?} left the archive as it was"
+        );
+    }
+    // a new output file is written as before
+    let (status, stderr) = whipsim_in(&dir, &["replay", "--rrd", "replayed.rrd", &mcap]);
+    assert_eq!(status, Some(0), "{stderr}");
+    assert!(dir.join("replayed.rrd").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -410,6 +410,75 @@ fn after_kill_9_recover_makes_both_files_whole_up_to_the_last_chunk() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// A run killed in its first moments leaves an empty `run.mcap` (the MCAP writer had not
+/// flushed yet; the `.rrd` had); a run folder can also hold a stray file named `.mcap` that is
+/// not a recording. Recovery repairs every other file all the same, turns the empty archive
+/// into one the standard reader opens (its `/run/end` says it was recovered), leaves the
+/// stray file as it is, names it, and exits with status 1.
+#[test]
+fn recover_repairs_every_file_it_can_an_empty_archive_included_and_names_the_one_it_cannot() {
+    let dir = temp_dir("partial");
+    let file = write_study(&dir, &study_text("partial", 0.05, &["early", "late"]));
+    let out = dir.join("recordings");
+    let status = Command::new(STUDY_BINARY)
+        .arg("--config")
+        .arg(&file)
+        .arg("--out")
+        .arg(&out)
+        .args(["--no-plots", "--record", "summary"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let run = out.join("partial").join("run-0001");
+    // the state `kill -9` leaves: `early` killed before its MCAP writer wrote anything, `late`
+    // in the middle of both files (neither closed)
+    let early = run.join("early");
+    let late = run.join("late");
+    std::fs::write(early.join("run.mcap"), b"").unwrap();
+    for (path, keep) in [
+        (late.join("run.mcap"), 0.6),
+        (late.join("run.rrd"), 0.6),
+        (early.join("run.rrd"), 0.6),
+    ] {
+        let bytes = std::fs::read(&path).unwrap();
+        std::fs::write(&path, &bytes[..(keep * bytes.len() as f64) as usize]).unwrap();
+    }
+    for case in [&early, &late] {
+        std::fs::remove_file(case.join("summary.json")).unwrap();
+    }
+    let stray = run.join("notes.mcap");
+    std::fs::write(&stray, "not a recording\n").unwrap();
+
+    let output = Command::new(WHIPSIM)
+        .arg("recover")
+        .arg(&run)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stdout}{stderr}");
+    assert_eq!(stdout.matches("repaired").count(), 4, "{stdout}");
+    assert!(
+        stdout.contains("failed") && stdout.contains("notes.mcap") && stderr.contains("1 of 5"),
+        "the file not recovered is named: {stdout}{stderr}"
+    );
+    assert_eq!(std::fs::read(&stray).unwrap(), b"not a recording\n");
+    assert!(!run.join("notes.mcap.damaged").exists());
+    let (topics, count) = read_mcap(&early.join("run.mcap"));
+    assert_eq!(count, 1, "the empty archive holds the end record only");
+    assert_eq!(run_end(&topics)["status"], "recovered");
+    let (topics, _) = read_mcap(&late.join("run.mcap"));
+    assert_eq!(run_end(&topics)["status"], "recovered");
+    for case in [&early, &late] {
+        let (messages, footer) = read_rrd(&case.join("run.rrd"));
+        assert!(messages > 0 && footer, "{}", case.display());
+        assert!(case.join("summary.json").exists(), "{}", case.display());
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// SIGTERM is what `kill` and Slurm (at a job's time limit, or `scancel`) send; SIGINT is
 /// Ctrl-C. Either stops the run after the current step with both files closed: the standard
 /// readers open them without `whipsim recover`.

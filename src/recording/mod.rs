@@ -36,6 +36,7 @@ pub mod mcap_read;
 mod mcap_sink;
 mod memory_sink;
 pub mod message;
+mod output_guard;
 pub mod plan;
 mod plan_channels;
 mod progress;
@@ -68,6 +69,7 @@ pub use context::{
 pub use interrupt::install_interrupt_handler;
 pub use mcap_sink::{time_to_nanos, McapSink, McapStatistics};
 pub use memory_sink::{ChannelHistory, MemorySink};
+pub use output_guard::check_output_file;
 pub use plan::{Channel, ChannelKey, ChannelPlan, Group, Rate, StateQuantity};
 pub use progress::ProgressObserver;
 pub use recorder::{Recorder, RecordingStatistics};

@@ -40,6 +40,13 @@ pub enum RecoveryAction {
         /// Why the reading stopped (the first unreadable record, or the end of the file).
         stopped: String,
     },
+    /// The file could not be recovered (not a recording at all, nothing readable in it, or
+    /// the repaired copy could not be written): left as it was. Only in a folder's list: the
+    /// other files are recovered all the same.
+    Unrecoverable {
+        /// Why, with the file and the OS error where there is one.
+        reason: String,
+    },
 }
 
 /// One file recovery looked at.
@@ -95,10 +102,24 @@ pub fn recover(path: &Path) -> Result<Vec<RecoveredFile>, RecordingError> {
             ),
         ));
     }
-    let mut done = Vec::new();
-    for file in &files {
-        done.push(recover_file(file)?);
-    }
+    // one file that cannot be recovered (a case killed before its first write, a stray file
+    // that is not a recording, a full disk) does not keep the others from being recovered
+    let done: Vec<RecoveredFile> = files
+        .iter()
+        .map(|file| {
+            recover_file(file).unwrap_or_else(|e| RecoveredFile {
+                path: file.clone(),
+                action: RecoveryAction::Unrecoverable {
+                    reason: e.to_string(),
+                },
+                messages: 0,
+                bytes_before: file_size(file),
+                bytes_after: file_size(file),
+                last_step: None,
+                last_time_s: None,
+            })
+        })
+        .collect();
     write_missing_summaries(&done)?;
     Ok(done)
 }
@@ -189,12 +210,46 @@ struct McapSalvage {
     run_end_channel: Option<u16>,
 }
 
-/// Recovers one MCAP file (see the [module documentation](self)).
+/// The first eight bytes of every MCAP file.
+const MCAP_MAGIC: &[u8; 8] = b"\x89MCAP0\r\n";
+
+/// Bytes of the smallest complete MCAP file: magic (8), a header with empty profile and
+/// library (1 + 8 + 4 + 4), a footer (1 + 8 + 8 + 8 + 4), magic (8).
+const MIN_MCAP_BYTES: u64 = 8 + 17 + 29 + 8;
+
+/// Whether the file starts as an MCAP file does: its first bytes (all of them, if fewer than
+/// eight: an empty file is a writer killed before its first write) are the MCAP magic's.
+fn starts_like_mcap(path: &Path) -> Result<bool, RecordingError> {
+    use std::io::Read;
+    let mut head = Vec::with_capacity(MCAP_MAGIC.len());
+    File::open(path)
+        .and_then(|f| f.take(MCAP_MAGIC.len() as u64).read_to_end(&mut head))
+        .map_err(|e| io_error(path, e))?;
+    Ok(head[..] == MCAP_MAGIC[..head.len()])
+}
+
+/// Recovers one MCAP file (see the [module documentation](self)). A file that does not start
+/// as an MCAP file does (a stray file named `.mcap`, a `.rrd` renamed) is refused and left
+/// alone; an empty one (a writer killed before its first write) becomes an MCAP file without
+/// messages whose `/run/end` says so.
 pub fn recover_mcap(path: &Path) -> Result<RecoveredFile, RecordingError> {
     let bytes_before = std::fs::metadata(path)
         .map_err(|e| io_error(path, e))?
         .len();
-    if let Some(messages) = complete_mcap_messages(path)? {
+    if !starts_like_mcap(path)? {
+        return Err(mcap_error(
+            path,
+            "not an MCAP file (it does not start with the MCAP magic): left as it is",
+        ));
+    }
+    // the smallest whole MCAP file: magic, header, footer, magic (a shorter one, such as the
+    // empty file of a writer killed before its first write, has no summary to look for)
+    let complete = if bytes_before >= MIN_MCAP_BYTES {
+        complete_mcap_messages(path)?
+    } else {
+        None
+    };
+    if let Some(messages) = complete {
         return Ok(RecoveredFile {
             path: path.to_path_buf(),
             action: RecoveryAction::AlreadyComplete,
@@ -391,8 +446,12 @@ fn salvage_mcap(
     let Some(mut writer) = writer else {
         return Err(mcap_error(path, "nothing readable"));
     };
-    if salvage.messages == 0 && source_len < 8 {
-        return Err(mcap_error(path, "not an MCAP file (too short)"));
+    if source_len < MCAP_MAGIC.len() {
+        salvage.stopped = if source_len == 0 {
+            "the end of an empty file: the writer was stopped before it wrote anything".into()
+        } else {
+            "the end of the file, inside the MCAP magic".into()
+        };
     }
     write_recovery_end(&mut writer, &salvage, source_len, temporary)?;
     writer.finish().map_err(out)?;
