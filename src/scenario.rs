@@ -89,7 +89,28 @@ impl Scenario {
     pub fn precheck(config: &RunConfig, limit: SizeLimit) -> Result<(), SetupError> {
         config.validate()?;
         limit.check(&CostEstimate::of(config)?)?;
-        config.hull.build()?;
+        let hull = config.hull.build()?;
+        Self::check_against_hull(config, &hull)
+    }
+
+    /// The checks that need the built hull but not its modes, the water's added mass or the
+    /// bubble's history: each damping entry (joints on the hull's elements), the impulses'
+    /// nodes, the `[hydro]` fields, and the `[bubble]` fields with the charge placed against
+    /// the hull and the free surface. What only the full set-up can tell (a mode a device or a
+    /// damping anchor names, the internal devices, the bubble's integration) is checked by
+    /// [`Scenario::build_with`].
+    pub fn check_against_hull(config: &RunConfig, hull: &Hull) -> Result<(), SetupError> {
+        for (i, d) in config.damping.iter().enumerate() {
+            d.validate(&format!("damping[{i}]"), hull)?;
+        }
+        check_impulse_nodes(config, hull)?;
+        if let Some(hydro) = &config.hydro {
+            hydro.validate().map_err(|e| e.within("hydro"))?;
+        }
+        if let (Some(b), Some(env)) = (&config.bubble, &config.environment) {
+            b.validate(Some(&hull_envelope(hull, env.hull_axis_depth_m)))
+                .map_err(|e| bubble_error(e.into()))?;
+        }
         Ok(())
     }
 
@@ -145,16 +166,7 @@ impl Scenario {
             };
             let flow: Arc<dyn IncidentFlow> = match &config.bubble {
                 Some(b) => {
-                    let xs = hull.node_x();
-                    let envelope = crate::bubble::HullEnvelope {
-                        axis_depth_m: env.hull_axis_depth_m,
-                        radius_m: hull
-                            .node_diameters()
-                            .iter()
-                            .fold(0.0f64, |m, d| m.max(d / 2.0)),
-                        x_min_m: xs[0],
-                        x_max_m: xs[xs.len() - 1],
-                    };
+                    let envelope = hull_envelope(&hull, env.hull_axis_depth_m);
                     let prepared = crate::bubble::PreparedBubble::new(b, Some(&envelope))
                         .map_err(bubble_error)?;
                     let flow = Arc::new(
@@ -226,15 +238,8 @@ impl Scenario {
                 builder.push(Box::new(device));
             }
         }
+        check_impulse_nodes(&config, &hull)?;
         for (i, p) in config.impulse.iter().enumerate() {
-            if p.node >= hull.node_count() {
-                return Err(ConfigError::invalid(
-                    format!("impulse[{i}].node"),
-                    p.node,
-                    format!("the hull has nodes 0..{}", hull.node_count() - 1),
-                )
-                .into());
-            }
             let dof = hull_dof(p.node, p.dof);
             let (start, duration, peak) = (p.start_s, p.duration_s, p.peak_force_n);
             builder.push(Box::new(PrescribedLoad::new(
@@ -297,6 +302,34 @@ impl Scenario {
         )?;
         Ok((analysis, self.hull, self.dry_modes, self.config))
     }
+}
+
+/// The hull as the bubble sees it: its axis depth, largest radius and length along x.
+fn hull_envelope(hull: &Hull, axis_depth_m: f64) -> crate::bubble::HullEnvelope {
+    let xs = hull.node_x();
+    crate::bubble::HullEnvelope {
+        axis_depth_m,
+        radius_m: hull
+            .node_diameters()
+            .iter()
+            .fold(0.0f64, |m, d| m.max(d / 2.0)),
+        x_min_m: xs[0],
+        x_max_m: xs[xs.len() - 1],
+    }
+}
+
+/// Every impulse acts on a node of the hull.
+fn check_impulse_nodes(config: &RunConfig, hull: &Hull) -> Result<(), ConfigError> {
+    for (i, p) in config.impulse.iter().enumerate() {
+        if p.node >= hull.node_count() {
+            return Err(ConfigError::invalid(
+                format!("impulse[{i}].node"),
+                p.node,
+                format!("the hull has nodes 0..{}", hull.node_count() - 1),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The dry modes of a hull.

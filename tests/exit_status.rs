@@ -235,3 +235,134 @@ fn replay_export_and_compare_refuse_to_write_over_an_archive() {
     assert!(dir.join("replayed.rrd").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `studies/uniform_beam.toml` shortened, with `edit` applied: (old, new) replacements and
+/// text appended.
+fn beam_config(replace: &[(&str, &str)], append: &str) -> String {
+    let mut text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/studies/uniform_beam.toml"
+    ))
+    .expect("uniform_beam.toml")
+    .replace("duration_s = 2.0", "duration_s = 0.005");
+    for (old, new) in replace {
+        assert!(text.contains(old), "{old}");
+        text = text.replacen(old, new, 1);
+    }
+    text + append
+}
+
+/// Refusals that need the hull (an impulse's node, a damping entry, the water's and the
+/// bubble's fields) or the full set-up (an internal device) used to come after the run folder
+/// was created: `recordings/<name>/run-NNNN/summary.json` was left holding only the error,
+/// with an empty table on the terminal, and a plain run config's field was named `base.…`.
+/// Now each is refused with the field as written in the file, exit status 2, and nothing is
+/// created.
+#[test]
+fn refusals_that_need_the_hull_or_the_set_up_leave_no_folder_and_name_the_field_as_written() {
+    let water = "[environment]\nhull_axis_depth_m = 50.0\n[hydro]\ndensity_kg_m3 = 1025.0\n";
+    let bubble = "[bubble]\ncharge = \"TNT\"\nmass_kg = 100.0\ndepth_m = 75.0\nx_m = 35.0\n";
+    let cases: Vec<(String, &str)> = vec![
+        (
+            beam_config(&[("node = 19", "node = 20")], ""),
+            "`impulse[0].node` = 20",
+        ),
+        (
+            beam_config(
+                &[(
+                    "name = \"uniform_beam\"",
+                    "name = \"uniform_beam\"\ndamping = [{ kind = \"modal\", zeta = nan }]",
+                )],
+                "",
+            ),
+            "`damping[0].zeta` = NaN",
+        ),
+        (
+            beam_config(
+                &[],
+                &water.replace("density_kg_m3 = 1025.0", "density_kg_m3 = 0.0"),
+            ),
+            "`hydro.density_kg_m3` = 0",
+        ),
+        (
+            beam_config(
+                &[],
+                &format!("{water}{}", bubble.replace("mass_kg = 100.0", "mass_kg = -1.0")),
+            ),
+            "`bubble.mass_kg` = -1",
+        ),
+        (
+            beam_config(
+                &[],
+                "[[internal.sprung_masses]]\nname = \"engine\"\nnode = 300\nmass_kg = 2.0e4\nfrequency_hz = 8.0\n",
+            ),
+            "`internal.sprung_masses[0].node` = 300",
+        ),
+    ];
+    for (config, field) in &cases {
+        let dir = work_dir("hull-refusals");
+        std::fs::write(dir.join("beam.toml"), config).expect("write config");
+        for record in ["steps", "none"] {
+            let out = Command::new(env!("CARGO_BIN_EXE_whipsim"))
+                .args(["run", "--config", "beam.toml", "--record", record])
+                .current_dir(&dir)
+                .output()
+                .expect("whipsim starts");
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            let stdout = String::from_utf8_lossy(&out.stdout);
+            assert_eq!(out.status.code(), Some(2), "{field}: {stderr}");
+            assert!(
+                stderr.contains(field) && !stderr.contains("base."),
+                "{field} as written in the file: {stderr}"
+            );
+            assert!(
+                !stdout.contains("ζ 2-node") && !stdout.contains("summary:"),
+                "{field}: no table, no summary for a run that did not start: {stdout}"
+            );
+            assert!(
+                !dir.join("recordings").exists(),
+                "{field} --record {record}: nothing created: {:?}",
+                std::fs::read_dir(dir.join("recordings").join("uniform_beam"))
+                    .map(|d| d.flatten().map(|e| e.path()).collect::<Vec<_>>())
+            );
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+/// In a study, a case whose bubble is refused stops the study before its other cases run.
+#[test]
+fn a_study_case_with_a_refused_bubble_stops_the_study_before_any_case_runs() {
+    let dir = work_dir("bubble-case");
+    let base = beam_config(&[], "");
+    let study = format!(
+        "[study]\nname = \"bubble_probe\"\n[base]\n{}\n[base.environment]\nhull_axis_depth_m = 50.0\n[base.hydro]\ndensity_kg_m3 = 1025.0\n[[case]]\nname = \"dry\"\n[[case]]\nname = \"charge_in_hull\"\nset = {{ bubble = {{ charge = \"TNT\", mass_kg = 100.0, depth_m = 50.0, x_m = 35.0 }} }}\n",
+        base.replace("name = \"uniform_beam\"\n", "")
+            .replace("[hull", "[base.hull")
+            .replace("[solver]", "[base.solver]")
+            .replace("[[impulse]]", "[[base.impulse]]")
+    );
+    std::fs::write(dir.join("study.toml"), study).expect("write study");
+    let (status, stderr) = whipsim_in(
+        &dir,
+        &[
+            "run",
+            "--config",
+            "study.toml",
+            "--record",
+            "summary",
+            "--jobs",
+            "1",
+        ],
+    );
+    assert_eq!(status, Some(2), "{stderr}");
+    assert!(
+        stderr.contains("case `charge_in_hull`")
+            && stderr.contains("case[1].set.bubble")
+            && stderr.contains("inside or touching the hull"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("completed"), "no case ran: {stderr}");
+    assert!(!dir.join("recordings").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

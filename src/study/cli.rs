@@ -222,6 +222,14 @@ pub fn run_study_file(args: &StudyArgs, file: &StudyFile) -> anyhow::Result<()> 
         file.study.description.lines().next().unwrap_or("")
     );
     let (run_id, outcomes) = run_study(file, &options, stop)?;
+    if super::runner::all_refused(&outcomes) {
+        // no case ran: no table, no summary, no figures (and no folder, see run_study)
+        let errors: Vec<CaseError> = outcomes
+            .iter()
+            .filter_map(|o| o.as_ref().err().cloned())
+            .collect();
+        exit_if_failed(&[], &errors);
+    }
     let ok: Vec<&CaseOutcome> = outcomes.iter().filter_map(|o| o.as_ref().ok()).collect();
     let errors: Vec<CaseError> = outcomes
         .iter()

@@ -65,6 +65,10 @@ pub struct StudyFile {
     /// The cases (none: the base alone, as case `base`).
     #[serde(default)]
     pub case: Vec<CaseSpec>,
+    /// The file was a plain run config (run as this one-case study): its fields are named
+    /// as written there (`bubble.mass_kg`), not as a study's `base.…`.
+    #[serde(skip)]
+    pub plain_config: bool,
 }
 
 /// One resolved case.
@@ -80,12 +84,18 @@ pub struct Case {
     pub index: usize,
     /// Its overrides (`[case.set]`), to tell where a refused field was written.
     pub set: Option<toml::Table>,
+    /// The case is a plain run config ([`StudyFile::plain_config`]): a refused field keeps
+    /// its own path.
+    pub plain_config: bool,
 }
 
 impl Case {
     /// `field` (a path in this case's merged config) placed where it was written:
     /// `case[i].set.…` or `base.…`.
     pub fn locate(&self, field: InvalidField) -> InvalidField {
+        if self.plain_config {
+            return field;
+        }
         let origin = field_origin(self.index, self.set.as_ref(), &field.path);
         field.within(origin)
     }
@@ -214,6 +224,7 @@ impl StudyFile {
                     config,
                     index: i,
                     set: spec.set.clone(),
+                    plain_config: self.plain_config,
                 };
                 case.config
                     .validate()
@@ -240,6 +251,11 @@ pub fn field_origin(case_index: usize, set: Option<&toml::Table>, path: &str) ->
 fn path_in_table(table: &toml::Table, path: &str) -> bool {
     let mut current = table;
     for segment in path.split('.') {
+        // a refusal of several fields together (`bubble.(x_m, y_m, depth_m)`): given here if
+        // any of them is
+        if let Some(group) = segment.strip_prefix('(').and_then(|g| g.strip_suffix(')')) {
+            return group.split(',').any(|k| current.contains_key(k.trim()));
+        }
         let key = segment.split('[').next().unwrap_or(segment);
         match current.get(key) {
             None => return false,

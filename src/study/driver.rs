@@ -179,7 +179,10 @@ pub fn run_config_study(text: &str, source_name: &str) -> anyhow::Result<StudyFi
     config.validate()?;
     // the hull's sections, checked here so that a refused field is named as written in this
     // file (`hull.uniform.…`), not as a study's `base.…`; the study checks every case again
-    config.hull.build()?;
+    let hull = config.hull.build()?;
+    // what the study checks of each case before its run folder exists, here too: a refusal
+    // names the field of this file, and nothing is created for it
+    crate::scenario::Scenario::check_against_hull(&config, &hull)?;
     // the config's name names the study folder: checked before any folder exists
     super::config::check_folder_name("name", &config.name)?;
     let mut base: toml::Table = text
@@ -199,6 +202,7 @@ pub fn run_config_study(text: &str, source_name: &str) -> anyhow::Result<StudyFi
             description: format!("{source_name} as given"),
             set: None,
         }],
+        plain_config: true,
     })
 }
 

@@ -644,6 +644,11 @@ pub fn run_study(
             })?;
     }
     let study = file.study.name.clone();
+    // the folders this run creates, removed again if every case is refused at set-up
+    let created: Vec<PathBuf> = [options.root.clone(), options.root.join(&study)]
+        .into_iter()
+        .filter(|p| !p.exists())
+        .collect();
     let run_id = if options.recording.is_some() {
         // names were checked when the file was read and the cases resolved (above); this
         // creates the run folder exclusively, so concurrent runs never share one
@@ -713,8 +718,23 @@ pub fn run_study(
                     })
                 })
         })
-        .collect();
+        .collect::<Vec<_>>();
+    if options.recording.is_some() && all_refused(&outcomes) {
+        // bad input that only the full set-up finds (a mode named by a device or a damping
+        // anchor, an internal device's field): nothing ran, so nothing is left behind — the
+        // run folder holds nothing yet (a case folder is created once its set-up passed)
+        let _ = std::fs::remove_dir(options.root.join(&study).join(&run_id));
+        for dir in created.iter().rev() {
+            let _ = std::fs::remove_dir(dir);
+        }
+    }
     Ok((run_id, outcomes))
+}
+
+/// Whether every case was refused at set-up for bad input (none ran): the study writes no
+/// summary, figures or folder then, and exits with status 2.
+pub fn all_refused(outcomes: &[Result<CaseOutcome, CaseError>]) -> bool {
+    !outcomes.is_empty() && outcomes.iter().all(|o| matches!(o, Err(e) if e.bad_input))
 }
 
 /// The folder a study run writes its own summary and plots to.

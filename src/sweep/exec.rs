@@ -86,6 +86,7 @@ pub fn run_point(
         config: point.config.clone(),
         index: point.index,
         set: None,
+        plain_config: false,
     };
     let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         run_case("points", &point.id, &plan.header, &case, &options, stop)
