@@ -302,21 +302,42 @@ pub struct Environment {
     pub hull_axis_depth_m: f64,
 }
 
+/// Largest config, study or sweep file read, bytes (16 MiB): the shipped ones are a few kB; a
+/// larger file is a mistake (a data file, a device such as `/dev/zero` that never ends).
+pub const MAX_CONFIG_BYTES: u64 = 16 << 20;
+
 /// Reads a config file as text: a read error names the path, text that is not UTF-8 names
-/// the byte offset of the first invalid byte.
+/// the byte offset of the first invalid byte, a file past [`MAX_CONFIG_BYTES`] is refused
+/// after reading no more than that.
 pub fn read_text(path: &std::path::Path) -> Result<String, ConfigError> {
-    let io = |message: String| ConfigError::Io {
+    read_bounded(path, MAX_CONFIG_BYTES).map_err(|message| ConfigError::Io {
         path: path.display().to_string(),
         message,
-    };
-    let bytes = std::fs::read(path).map_err(|e| io(e.to_string()))?;
+    })
+}
+
+/// Reads `path` as UTF-8 text of at most `limit` bytes; the error is the reason in words
+/// (without the path).
+pub fn read_bounded(path: &std::path::Path, limit: u64) -> Result<String, String> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let mut bytes = Vec::new();
+    file.take(limit + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| e.to_string())?;
+    if bytes.len() as u64 > limit {
+        return Err(format!(
+            "larger than {} MiB: not a whipsim text file (give the TOML or CSV file itself)",
+            limit >> 20
+        ));
+    }
     String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();
         let line = 1 + e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count();
-        io(format!(
+        format!(
             "not UTF-8 text: invalid byte 0x{:02x} at byte offset {at} (line {line})",
             e.as_bytes()[at]
-        ))
+        )
     })
 }
 

@@ -19,7 +19,8 @@ pub const RUN_FAILED: u8 = 1;
 pub const BAD_INPUT: u8 = 2;
 
 /// The exit status for `error`: [`BAD_INPUT`] when its chain holds a refused field or an
-/// unreadable config (or an export's unreadable recording), else [`RUN_FAILED`].
+/// unreadable config (or a refused sweep file or point, or an export's unreadable
+/// recording), else [`RUN_FAILED`].
 pub fn status_of(error: &anyhow::Error) -> u8 {
     let bad_input = error.chain().any(|cause| {
         cause.is::<InvalidField>()
@@ -35,6 +36,16 @@ pub fn status_of(error: &anyhow::Error) -> u8 {
             || matches!(
                 cause.downcast_ref::<crate::recording::RecordingError>(),
                 Some(crate::recording::RecordingError::InvalidSetting(_))
+            )
+            || matches!(
+                cause.downcast_ref::<crate::sweep::SweepError>(),
+                Some(
+                    crate::sweep::SweepError::Invalid { .. }
+                        | crate::sweep::SweepError::Point { .. }
+                        | crate::sweep::SweepError::Parse { .. }
+                        | crate::sweep::SweepError::Unreadable { .. }
+                        | crate::sweep::SweepError::Base(_)
+                )
             )
             || matches!(
                 cause.downcast_ref::<crate::recording::export::ExportError>(),

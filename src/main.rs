@@ -472,8 +472,7 @@ fn dispatch(cli: Cli) -> Result<()> {
         Some(Command::Config { config }) => {
             let (text, name) = match &config {
                 Some(path) => (
-                    std::fs::read_to_string(path)
-                        .with_context(|| format!("cannot read {}", path.display()))?,
+                    whipsim::config::read_text(path)?,
                     path.display().to_string(),
                 ),
                 None => (DEFAULT_STUDY.to_string(), "<embedded default>".to_string()),
@@ -490,10 +489,12 @@ fn dispatch(cli: Cli) -> Result<()> {
 /// The `[bubble]` table of a run config, or the `[base.bubble]` table of a study file.
 fn bubble_section(path: &std::path::Path) -> anyhow::Result<whipsim::bubble::BubbleConfig> {
     use serde::Deserialize;
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
+    let text = whipsim::config::read_text(path)?;
     let table: toml::Table =
-        toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        toml::from_str(&text).map_err(|e| whipsim::error::ConfigError::Parse {
+            source_name: path.display().to_string(),
+            message: e.to_string(),
+        })?;
     let (field, value) = match (
         table.get("bubble"),
         table.get("base").and_then(|b| b.get("bubble")),
@@ -505,6 +506,11 @@ fn bubble_section(path: &std::path::Path) -> anyhow::Result<whipsim::bubble::Bub
             path.display()
         ),
     };
-    whipsim::bubble::BubbleConfig::deserialize(value)
-        .map_err(|e| anyhow::anyhow!("{}: [{field}]: {e}", path.display()))
+    whipsim::bubble::BubbleConfig::deserialize(value).map_err(|e| {
+        whipsim::error::ConfigError::Parse {
+            source_name: path.display().to_string(),
+            message: format!("[{field}]: {e}"),
+        }
+        .into()
+    })
 }

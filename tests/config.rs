@@ -373,3 +373,35 @@ fn bad_solver_damping_and_load_values_are_refused() {
         println!("refused: {message}");
     }
 }
+
+/// A file past the size limit (here 17 MiB) and a device that never ends (`/dev/zero`, which
+/// used to be read until memory ran out) are refused after reading at most the limit, naming
+/// the file; a directory and a missing file name the OS error.
+#[test]
+fn oversized_endless_and_missing_files_are_refused_naming_the_file() {
+    use whipsim::config::{read_text, MAX_CONFIG_BYTES};
+    let dir = std::env::temp_dir().join(format!("whipsim-read-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let big = dir.join("big.toml");
+    let mut text = BASE.to_string();
+    text.push('#');
+    text.push_str(&"x".repeat(MAX_CONFIG_BYTES as usize));
+    std::fs::write(&big, &text).unwrap();
+    let small = dir.join("small.toml");
+    std::fs::write(&small, BASE).unwrap();
+    assert_eq!(read_text(&small).expect("a small file reads"), BASE);
+    for (path, reason) in [
+        (big.as_path(), "larger than 16 MiB"),
+        (std::path::Path::new("/dev/zero"), "larger than 16 MiB"),
+        (dir.as_path(), "os error 21"),
+        (dir.join("missing.toml").as_path(), "os error 2"),
+    ] {
+        let e = read_text(path).expect_err("refused").to_string();
+        assert!(
+            e.contains(&path.display().to_string()) && e.contains(reason),
+            "{}: {e}",
+            path.display()
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

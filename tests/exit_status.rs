@@ -163,6 +163,22 @@ fn command_line_values_out_of_range_are_bad_input_and_name_the_option() {
         );
         assert!(!dir.join("recordings").exists(), "{args:?} wrote nothing");
     }
+    // a file that cannot be read is bad input for every command that reads one
+    for args in [
+        vec!["config", "--config", "missing.toml"],
+        vec!["bubble", "--config", "missing.toml"],
+        vec!["modes", "--config", "missing.toml"],
+        vec!["sweep", "missing.toml", "--check"],
+        vec!["run", "--config", "/dev/zero"],
+    ] {
+        let (status, stderr) = whipsim_in(&dir, &args);
+        assert_eq!(status, Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(args[args.len() - 1].trim_start_matches("--"))
+                || stderr.contains("missing.toml"),
+            "{args:?} names the file: {stderr}"
+        );
+    }
     let (status, stderr) = whipsim_in(
         &dir,
         &["run", "--record", "summary", "--out", "/proc/whipsim-nope"],
@@ -363,6 +379,31 @@ fn a_study_case_with_a_refused_bubble_stops_the_study_before_any_case_runs() {
         "{stderr}"
     );
     assert!(!stderr.contains("completed"), "no case ran: {stderr}");
+    assert!(!dir.join("recordings").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A measured comparison whose `measured_csv` does not read used to compare the run with the
+/// embedded synthetic gauges, silently, and exit 0; it is refused now, naming the field.
+#[test]
+fn a_measured_comparison_with_a_missing_gauge_file_is_refused_not_run_on_the_synthetic_record() {
+    let dir = work_dir("gauges");
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/studies/measured_comparison.toml"
+    ))
+    .expect("measured_comparison.toml")
+    .replace("studies/data/synthetic_gauges.csv", "gauges_typo.csv");
+    std::fs::write(dir.join("comparison.toml"), text).expect("write");
+    let (status, stderr) = whipsim_in(
+        &dir,
+        &["run", "--config", "comparison.toml", "--record", "none"],
+    );
+    assert_eq!(status, Some(2), "{stderr}");
+    assert!(
+        stderr.contains("`measured_csv` = gauges_typo.csv") && stderr.contains("os error 2"),
+        "{stderr}"
+    );
     assert!(!dir.join("recordings").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }

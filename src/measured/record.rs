@@ -41,10 +41,12 @@ impl MeasuredRecord {
     /// Reads a gauge CSV file.
     pub fn read(path: impl AsRef<std::path::Path>) -> Result<Self, MeasuredError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| MeasuredError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        // a gauge record may be long, but not endless (`/dev/zero`)
+        let text =
+            crate::config::read_bounded(path, 1 << 30).map_err(|message| MeasuredError::Io {
+                path: path.display().to_string(),
+                message,
+            })?;
         Self::parse(&text, &path.display().to_string())
     }
 

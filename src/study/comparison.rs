@@ -16,6 +16,9 @@ use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
+/// The gauge record the shipped `studies/measured_comparison.toml` names (compiled in).
+const SHIPPED_GAUGES: &str = "studies/data/synthetic_gauges.csv";
+
 /// `measured_comparison.toml`.
 #[derive(Debug, Clone, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -60,10 +63,19 @@ pub fn comparison_run(
         toml::from_str(text).map_err(|e| anyhow::anyhow!("comparison file: {e}"))?;
     let record = match &args.measured {
         Some(path) => MeasuredRecord::read(path)?,
-        None => match std::fs::read_to_string(&spec.measured_csv) {
-            Ok(t) => MeasuredRecord::parse(&t, &spec.measured_csv)?,
-            Err(_) => MeasuredRecord::parse(embedded.gauges_csv, &spec.measured_csv)?,
-        },
+        // the shipped record is compiled in (a binary run outside the repository has no
+        // studies/ folder); any other file must be there: a path that does not read is an
+        // error, never silently the synthetic gauges
+        None if spec.measured_csv == SHIPPED_GAUGES && !Path::new(&spec.measured_csv).is_file() => {
+            MeasuredRecord::parse(embedded.gauges_csv, &spec.measured_csv)?
+        }
+        None => MeasuredRecord::read(&spec.measured_csv).map_err(|e| {
+            anyhow::Error::new(crate::error::InvalidField::new(
+                "measured_csv",
+                &spec.measured_csv,
+                format!("the measured gauge record cannot be read: {e}"),
+            ))
+        })?,
     };
     let (study_text, study_source) = embedded
         .study(&spec.study, path)

@@ -31,6 +31,14 @@ pub enum SweepError {
         /// The parser's message.
         message: String,
     },
+    /// An input file (the sweep file, the study or config it names) cannot be read.
+    #[error("cannot read {path}: {message}")]
+    Unreadable {
+        /// The path.
+        path: String,
+        /// The system's message.
+        message: String,
+    },
     /// A file or folder cannot be read or written.
     #[error("{path}: {message}")]
     Io {

@@ -159,7 +159,13 @@ impl SweepFile {
 
     /// Reads and parses a file.
     pub fn from_file(path: &std::path::Path) -> Result<Self, SweepError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SweepError::io(path, e))?;
+        let text =
+            crate::config::read_bounded(path, crate::config::MAX_CONFIG_BYTES).map_err(|e| {
+                SweepError::Unreadable {
+                    path: path.display().to_string(),
+                    message: e,
+                }
+            })?;
         Self::from_toml(&text, &path.display().to_string())
     }
 }

@@ -98,7 +98,12 @@ fn parse_record(level: &str) -> Result<Option<RecordingLevel>, SweepError> {
 }
 
 fn read(path: &Path) -> Result<String, SweepError> {
-    std::fs::read_to_string(path).map_err(|e| SweepError::io(path, e))
+    crate::config::read_bounded(path, crate::config::MAX_CONFIG_BYTES).map_err(|e| {
+        SweepError::Unreadable {
+            path: path.display().to_string(),
+            message: e,
+        }
+    })
 }
 
 /// The base config and the study header of a sweep file in folder `dir`.
