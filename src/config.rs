@@ -184,6 +184,28 @@ impl SolverConfig {
                 "at least one Newton iteration is needed",
             ));
         }
+        if n.max_iterations > crate::preflight::ranges::MAX_NEWTON_ITERATIONS {
+            return Err(InvalidField::new(
+                "solver.newton.max_iterations",
+                n.max_iterations,
+                format!(
+                    "at most {}: a step not converged by then will not be, and the flight \
+                     recorder keeps every iteration's residual and increment vectors",
+                    crate::preflight::ranges::MAX_NEWTON_ITERATIONS
+                ),
+            ));
+        }
+        if n.max_backtracks > crate::preflight::ranges::MAX_BACKTRACKS {
+            return Err(InvalidField::new(
+                "solver.newton.max_backtracks",
+                n.max_backtracks,
+                format!(
+                    "at most {}: 2^-{} of a step is below the resolution of f64",
+                    crate::preflight::ranges::MAX_BACKTRACKS,
+                    crate::preflight::ranges::MAX_BACKTRACKS
+                ),
+            ));
+        }
         require_non_negative(
             "solver.newton.reference_displacement_m",
             n.reference_displacement_m,

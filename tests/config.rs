@@ -327,6 +327,31 @@ fn bad_solver_damping_and_load_values_are_refused() {
             ),
             vec!["solver.newton.max_iterations", "= 0", "at least one"],
         ),
+        // 100 000 iterations of a diverging step took 7 s and 2 GB (the flight recorder keeps
+        // every iteration's vectors); a million would have exhausted the memory
+        (
+            BASE.replace(
+                "duration_s = 0.01",
+                "duration_s = 0.01\n[solver.newton]\nmax_iterations = 100000",
+            ),
+            vec!["solver.newton.max_iterations", "= 100000", "at most 1000"],
+        ),
+        (
+            BASE.replace(
+                "duration_s = 0.01",
+                "duration_s = 0.01\n[solver.newton]\nmax_backtracks = 1000000",
+            ),
+            vec!["solver.newton.max_backtracks", "= 1000000", "at most 60"],
+        ),
+        // 200 000 impulses (a 13.6 MB file) took 55 s and 7.7 GB before (BASE has one)
+        (
+            format!(
+                "{BASE}{}",
+                "[[impulse]]\nnode = 3\ndof = \"w\"\npeak_force_n = 1.0\nduration_s = 0.01\n"
+                    .repeat(1000)
+            ),
+            vec!["`impulse`", "1001 impulses", "at most 1000"],
+        ),
         (
             BASE.replace("zeta = 0.02", "zeta = -0.02"),
             vec!["damping[0].zeta", "-0.02", "negative"],

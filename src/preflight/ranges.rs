@@ -22,6 +22,9 @@
 //! | `solver.beta` | 1e-6 … 1 (2β < γ: conditionally stable, see [`super::check_newmark`]) |
 //! | `initial.displacement_m` | −1e3 … 1e3 m |
 //! | `initial.velocity_m_per_s` | −1e4 … 1e4 m/s |
+//! | `solver.newton.max_iterations` | 1 … 1000 |
+//! | `solver.newton.max_backtracks` | 0 … 60 |
+//! | `impulse` | at most 1000 impulses |
 //! | `impulse[i].peak_force_n` | −1e12 … 1e12 N (N·m on rotations) |
 //! | `impulse[i].duration_s` | 1e-9 … 1e5 s |
 //! | `impulse[i].start_s` | 0 … 1e5 s |
@@ -35,6 +38,12 @@ use crate::hull::Station;
 pub const MAX_ELEMENTS: usize = 100_000;
 /// Largest |force| of an impulse, N.
 pub const MAX_IMPULSE_FORCE_N: f64 = 1e12;
+/// Most Newton solves per step (`solver.newton.max_iterations`).
+pub const MAX_NEWTON_ITERATIONS: usize = 1000;
+/// Most halvings of one Newton step (`solver.newton.max_backtracks`).
+pub const MAX_BACKTRACKS: usize = 60;
+/// Most `[[impulse]]` loads (each is a force model of its own: 200 000 of them took 7.7 GB).
+pub const MAX_IMPULSES: usize = 1000;
 /// Longest simulated time or pulse, s.
 pub const MAX_TIME_S: f64 = 1e5;
 
@@ -144,6 +153,16 @@ pub fn check_loads(config: &RunConfig) -> Result<(), InvalidField> {
             1e4,
             "m/s",
         )?;
+    }
+    if config.impulse.len() > MAX_IMPULSES {
+        return Err(InvalidField::new(
+            "impulse",
+            format!("{} impulses", config.impulse.len()),
+            format!(
+                "at most {MAX_IMPULSES}: each is a force model of its own (for a distributed \
+                 load, use fewer, larger ones)"
+            ),
+        ));
     }
     for (i, p) in config.impulse.iter().enumerate() {
         let path = |f: &str| format!("impulse[{i}].{f}");
