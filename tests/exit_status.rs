@@ -149,11 +149,19 @@ fn command_line_values_out_of_range_are_bad_input_and_name_the_option() {
         (vec!["--every", "0"], "--every"),
         (vec!["--jobs", "0"], "--jobs"),
         (vec!["--case", "all", "--case", "typo"], "`--case` = typo"),
+        // the layout and the viewer were checked only once a case had started (the run
+        // folder existed, `--layout` exited 1 as a run failure); port 1 has no listener
+        (vec!["--layout", "nope"], "`--layout` = nope"),
+        (vec!["--connect", "127.0.0.1:1"], "not a viewer URL"),
+        (
+            vec!["--connect", "rerun+http://127.0.0.1:1/proxy"],
+            "no Rerun viewer listens at 127.0.0.1:1",
+        ),
     ] {
         let command: Vec<&str> = ["run"]
             .into_iter()
             .chain(args.iter().copied())
-            .chain(["--record", "none"])
+            .chain(["--record", "summary"])
             .collect();
         let (status, stderr) = whipsim_in(&dir, &command);
         assert_eq!(status, Some(2), "{args:?}: {stderr}");

@@ -105,15 +105,20 @@ pub fn open_rrd_live(
 
 /// Checks that something listens at the viewer URL's host and port, so that a run never blocks
 /// on a viewer that is not there (the gRPC sink would wait for it when the stream closes).
-fn viewer_listening(url: &str) -> Result<(), RecordingError> {
+pub(crate) fn viewer_listening(url: &str) -> Result<(), RecordingError> {
     use std::net::ToSocketAddrs;
-    let authority = url
-        .split("://")
-        .nth(1)
-        .and_then(|rest| rest.split('/').next())
-        .unwrap_or("");
     let refuse = |reason: String| {
         RecordingError::InvalidSetting(InvalidField::new("recording.connect", url, reason))
+    };
+    let Some(authority) = url
+        .split_once("://")
+        .map(|(_, rest)| rest.split('/').next().unwrap_or(""))
+        .filter(|a| !a.is_empty())
+    else {
+        return Err(refuse(format!(
+            "not a viewer URL: give `default` or one like {}",
+            rerun::DEFAULT_CONNECT_URL
+        )));
     };
     let addresses: Vec<std::net::SocketAddr> = authority
         .to_socket_addrs()

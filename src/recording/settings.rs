@@ -265,6 +265,17 @@ impl RecordingSettings {
         Ok(())
     }
 
+    /// Checks that a viewer listens at [`RecordingSettings::connect`] (if set; empty is the
+    /// default URL), before any run starts: a run does not block on a missing viewer, and a
+    /// study does not create its run folder for a stream that cannot be opened.
+    pub fn check_viewer(&self) -> Result<(), RecordingError> {
+        match self.connect.as_deref() {
+            None => Ok(()),
+            Some("") => super::rerun_stream::viewer_listening(rerun::DEFAULT_CONNECT_URL),
+            Some(url) => super::rerun_stream::viewer_listening(url),
+        }
+    }
+
     /// Whether `step` is traced at level `full`.
     pub fn traced(&self, step: usize) -> bool {
         self.trace.is_some_and(|t| t.contains(step))

@@ -103,9 +103,23 @@ impl RunArgs {
             layout: self.layout.clone(),
             ..RecordingSettings::default()
         };
+        // a refused setting is bad input (exit status 2) named by its option
         settings
             .validate()
-            .map_err(|e| anyhow::anyhow!("recording settings: {e}"))?;
+            .and_then(|()| settings.check_viewer())
+            .map_err(|e| match e {
+                crate::recording::RecordingError::InvalidSetting(f) => {
+                    let option = match f.path.as_str() {
+                        "recording.layout" => "--layout".to_string(),
+                        "recording.connect" => "--connect".to_string(),
+                        "recording.every" => "--every".to_string(),
+                        "recording.trace" => "--trace-steps".to_string(),
+                        other => other.to_string(),
+                    };
+                    anyhow::Error::new(f.at(option))
+                }
+                other => anyhow::Error::new(other).context("recording settings"),
+            })?;
         Ok(Some(settings))
     }
 }
