@@ -120,3 +120,50 @@ fn a_failing_case_is_told_in_one_line_with_its_flight_record() {
     }
     std::fs::remove_dir_all(&root).ok();
 }
+
+/// A case that fails to start on a write error tells the OS error once: on a full disk the
+/// line was `…/config.toml: No space left on device (os error 28): No space left on device
+/// (os error 28)`.
+#[test]
+fn a_case_error_tells_each_cause_once() {
+    let os = std::io::Error::from_raw_os_error(28);
+    let error = anyhow::Error::new(whipsim::recording::RecordingError::Io {
+        path: "/mnt/full/study/run-0001/case/config.toml".into(),
+        source: os,
+    })
+    .context("case `all`");
+    let message = whipsim::study::CaseError::of(&error).message;
+    assert_eq!(message.matches("os error 28").count(), 1, "{message}");
+    assert!(message.starts_with("case `all`: /mnt/full/"), "{message}");
+}
+
+/// The study header's numbers are checked with its name: a NaN or negative start of the
+/// identification window and a station off any hull used to be taken as they were.
+#[test]
+fn the_study_headers_numbers_are_refused_naming_the_field() {
+    for (line, field) in [
+        (
+            "identification_start_s = nan",
+            "study.identification_start_s",
+        ),
+        (
+            "identification_start_s = -5.0",
+            "study.identification_start_s",
+        ),
+        (
+            "velocity_stations_m = [10.0, nan]",
+            "study.velocity_stations_m[1]",
+        ),
+        (
+            "velocity_stations_m = [1e300]",
+            "study.velocity_stations_m[0]",
+        ),
+    ] {
+        let text = STUDY.replace(
+            "name = \"friction_failure\"\n",
+            &format!("name = \"friction_failure\"\n{line}\n"),
+        );
+        let e = StudyFile::from_toml(&text, "header.toml").expect_err(line);
+        assert!(e.to_string().contains(&format!("`{field}`")), "{line}: {e}");
+    }
+}

@@ -12,7 +12,11 @@ use std::sync::Arc;
 pub fn install_interrupt_handler(flag: Arc<AtomicBool>) -> Result<(), RecordingError> {
     ctrlc::set_handler(move || {
         if flag.swap(true, Ordering::SeqCst) {
-            // second press: the user insists
+            // second press: the user insists; the files being written are left unclosed
+            eprintln!(
+                "\ninterrupt: aborted; the recordings being written are not closed: \
+                 `whipsim recover <run folder>` repairs them"
+            );
             std::process::exit(130);
         }
         eprintln!(

@@ -167,6 +167,18 @@ impl StudyFile {
             message: e.to_string(),
         })?;
         check_folder_name("study.name", &file.study.name)?;
+        if let Some(t) = file.study.identification_start_s {
+            crate::error::require_non_negative("study.identification_start_s", t)?;
+        }
+        for (i, &x) in file.study.velocity_stations_m.iter().flatten().enumerate() {
+            crate::error::require_in_range(
+                &format!("study.velocity_stations_m[{i}]"),
+                x,
+                -1e4,
+                1e4,
+                "m",
+            )?;
+        }
         Ok(file)
     }
 

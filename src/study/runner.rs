@@ -574,7 +574,8 @@ impl CaseError {
     /// The error of `error`, classified as [`crate::exit::status_of`] classifies it.
     pub fn of(error: &anyhow::Error) -> Self {
         CaseError {
-            message: format!("{error:#}"),
+            // each cause once (`file: No space left on device (os error 28)`, not twice)
+            message: crate::exit::one_line(error),
             bad_input: crate::exit::status_of(error) == crate::exit::BAD_INPUT,
         }
     }
