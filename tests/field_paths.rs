@@ -181,3 +181,36 @@ fn a_study_case_names_where_the_field_was_written() {
         Some("base.solver.dt_s")
     );
 }
+
+/// A typo or a wrong type in `[base]` or a case's `set` is found when the case's merged config
+/// is parsed; the message used to quote a line and column of that merged document (`line 23
+/// | [solvr]`), which is not the user's file. It names the key's path where it was written.
+#[test]
+fn a_study_parse_error_names_the_path_where_it_was_written_not_a_merged_line() {
+    for (from, to, path) in [
+        ("[base.solver]", "[base.solvr]", "`base.solvr`"),
+        ("dt_s = 1.0e-3", "dts = 1.0e-3", "`base.solver.dts`"),
+        ("dt_s = 1.0e-3", "dt_s = \"fast\"", "`base.solver.dt_s`"),
+        (
+            "set = { solver = { dt_s = 2.0e-3 } }",
+            "set = { solver = { dt_s = 2.0e-3, gama = 0.5 } }",
+            "`case[1].set.solver.gama`",
+        ),
+        ("zeta = -0.1 }", "zetta = 0.1 }", "`case[2].set.damping[0]`"),
+        (
+            "set = { damping = [{ kind = \"modal\", zeta = -0.1 }] }",
+            "set = { damping = \"modal\" }",
+            "`case[2].set.damping`",
+        ),
+    ] {
+        assert!(STUDY.contains(from), "{from}");
+        let text = STUDY.replacen(from, to, 1);
+        let e = StudyFile::from_toml(&text, "paths.toml")
+            .expect("the study file parses")
+            .cases()
+            .expect_err(to)
+            .to_string();
+        assert!(e.contains(path), "{to}: {path} not named: {e}");
+        assert!(!e.contains("line "), "{to}: a merged line is quoted: {e}");
+    }
+}

@@ -229,7 +229,23 @@ impl StudyFile {
                     source_name: format!("case `{}`", spec.name),
                     message: e.to_string(),
                 })?;
-                let config = RunConfig::from_toml(&text, &format!("case `{}`", spec.name))?;
+                // the merged text is ours, not the user's: a parse error is told by the
+                // field's path where it was written (`base.solver`, `case[1].set.damping`),
+                // not by a line of the merged document
+                let config: RunConfig = toml::from_str(&text).map_err(|e| {
+                    let at = e
+                        .span()
+                        .and_then(|span| key_path_at(&text, span.start))
+                        .map(|path| {
+                            let origin = field_origin(i, spec.set.as_ref(), &path);
+                            format!("`{}`: ", crate::error::join_path(&origin, &path))
+                        })
+                        .unwrap_or_default();
+                    ConfigError::Parse {
+                        source_name: format!("case `{}`", spec.name),
+                        message: format!("{at}{}", e.message().trim_end()),
+                    }
+                })?;
                 let case = Case {
                     name: spec.name.clone(),
                     description: spec.description.clone(),
@@ -256,6 +272,59 @@ pub fn field_origin(case_index: usize, set: Option<&toml::Table>, path: &str) ->
     } else {
         "base".to_string()
     }
+}
+
+/// The dotted path (`hydro.drag`, `damping[1]`, `solver.dt_s`) of what stands at byte
+/// `offset` of a TOML document written by `toml::to_string` (one `key = value` per line, a
+/// `[table]` or `[[array]]` header before its keys): the header above it, and the key of the
+/// line when it is a `key = value` line.
+fn key_path_at(text: &str, offset: usize) -> Option<String> {
+    let offset = offset.min(text.len());
+    let line_start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let line_end = text[offset..].find('\n').map_or(text.len(), |i| offset + i);
+    let line = text[line_start..line_end].trim();
+    // the table the line belongs to, with the index of an array of tables
+    let header = |h: &str| -> Option<String> {
+        if let Some(name) = h.strip_prefix("[[").and_then(|r| r.strip_suffix("]]")) {
+            let name = name.trim();
+            let before = text[..line_start.min(text.len())]
+                .lines()
+                .filter(|l| {
+                    l.trim()
+                        .strip_prefix("[[")
+                        .and_then(|r| r.strip_suffix("]]"))
+                        .map(str::trim)
+                        == Some(name)
+                })
+                .count();
+            Some(format!("{name}[{before}]"))
+        } else {
+            h.strip_prefix('[')
+                .and_then(|r| r.strip_suffix(']'))
+                .map(|n| n.trim().to_string())
+        }
+    };
+    if line.starts_with('[') {
+        return header(line);
+    }
+    let key = line.split('=').next()?.trim().trim_matches('"');
+    if key.is_empty() {
+        return None;
+    }
+    let table = text[..line_start]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .and_then(|h| {
+            // the index of the array entry this key is in: the headers up to and with it
+            let start = text[..line_start].rfind(h).unwrap_or(0);
+            key_path_at(text, start)
+        });
+    Some(match table {
+        Some(t) => format!("{t}.{key}"),
+        None => key.to_string(),
+    })
 }
 
 /// Whether `table` gives the value at `path` (`damping[0].zeta`): every key on the way is
