@@ -415,3 +415,78 @@ fn a_measured_comparison_with_a_missing_gauge_file_is_refused_not_run_on_the_syn
     assert!(!dir.join("recordings").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The figures of a study, written when the disk fills (here the file-size limit,
+/// RLIMIT_FSIZE, set between the size of `summary.json` and that of the largest figure, so the
+/// summary is written and a figure is not): a PNG used to be left truncated under its final
+/// name, and the study said `warning: plots not written` and exited 0. Now no figure is left
+/// half-written, and the study exits 1 naming the file and the OS error.
+#[test]
+fn a_figure_that_cannot_be_written_fails_the_study_and_leaves_no_truncated_file() {
+    let dir = work_dir("figures");
+    std::fs::write(dir.join("beam.toml"), beam_config(&[], "")).expect("write config");
+    let (status, stderr) = whipsim_in(
+        &dir,
+        &[
+            "run",
+            "--config",
+            "beam.toml",
+            "--record",
+            "none",
+            "--out",
+            "free",
+        ],
+    );
+    assert_eq!(status, Some(0), "{stderr}");
+    let size = |p: &std::path::Path| std::fs::metadata(p).expect("written").len();
+    let run = |root: &str| dir.join(root).join("uniform_beam").join("unrecorded");
+    let summary = size(&run("free").join("summary.json"));
+    let largest = std::fs::read_dir(run("free").join("figures"))
+        .expect("figures")
+        .flatten()
+        .map(|e| size(&e.path()))
+        .max()
+        .expect("a figure");
+    let limit_kib = (summary + largest) / 2 / 1024;
+    assert!(
+        summary < limit_kib * 1024 && limit_kib * 1024 < largest,
+        "summary {summary} B, largest figure {largest} B: no limit between them"
+    );
+    let script = format!(
+        "trap '' XFSZ; ulimit -f {limit_kib}; exec '{}' run --config beam.toml --record none --out full",
+        env!("CARGO_BIN_EXE_whipsim")
+    );
+    let out = Command::new("bash")
+        .arg("-c")
+        .arg(&script)
+        .current_dir(&dir)
+        .output()
+        .expect("bash starts");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("the figures could not be written")
+            && stderr.contains("os error 27")
+            && stderr.contains("figures/"),
+        "the file and the OS error: {stderr}"
+    );
+    assert!(run("full").join("summary.json").exists());
+    for entry in std::fs::read_dir(run("full").join("figures"))
+        .expect("figures")
+        .flatten()
+    {
+        let path = entry.path();
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let bytes = std::fs::read(&path).expect("readable");
+        assert!(!name.starts_with('.'), "a temporary file is left: {name}");
+        let whole = match path.extension().and_then(|e| e.to_str()) {
+            Some("png") => bytes.ends_with(b"IEND\xaeB`\x82"),
+            Some("svg") => String::from_utf8_lossy(&bytes)
+                .trim_end()
+                .ends_with("</svg>"),
+            _ => false,
+        };
+        assert!(whole, "{name} is truncated ({} bytes)", bytes.len());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

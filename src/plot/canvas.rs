@@ -38,12 +38,14 @@ pub(crate) fn write(figure: &impl Figure, path: &Path) -> Result<(), PlotError> 
         Some("png") => {
             figure.validate()?;
             super::font::ensure_registered()?;
-            let root = BitMapBackend::new(path, figure.size_px()).into_drawing_area();
-            root.fill(&WHITE).map_err(PlotError::draw)?;
-            figure.draw(&root)?;
-            root.present().map_err(|e| PlotError::Io {
-                path: path.display().to_string(),
-                message: e.to_string(),
+            super::error::write_atomically(path, |temporary| {
+                let root = BitMapBackend::new(temporary, figure.size_px()).into_drawing_area();
+                root.fill(&WHITE).map_err(PlotError::draw)?;
+                figure.draw(&root)?;
+                root.present().map_err(|e| PlotError::Io {
+                    path: path.display().to_string(),
+                    message: e.to_string(),
+                })
             })
         }
         _ => Err(PlotError::invalid(

@@ -48,10 +48,41 @@ impl PlotError {
     }
 }
 
-/// Writes `text` to `path`.
+/// Writes `text` to `path` atomically ([`write_atomically`]).
 pub(crate) fn write_file(path: &std::path::Path, text: &str) -> Result<(), PlotError> {
-    std::fs::write(path, text).map_err(|e| PlotError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
+    write_atomically(path, |temporary| {
+        std::fs::write(temporary, text).map_err(|e| PlotError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })
     })
+}
+
+/// Has `write` write the file to a temporary name beside `path` (same extension, which the
+/// PNG encoder goes by) and renames it into place: a write that fails (a full disk) leaves no
+/// truncated figure under the final name, and the temporary file is removed.
+pub(crate) fn write_atomically(
+    path: &std::path::Path,
+    write: impl FnOnce(&std::path::Path) -> Result<(), PlotError>,
+) -> Result<(), PlotError> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let extension = path
+        .extension()
+        .map(|e| format!(".{}", e.to_string_lossy()))
+        .unwrap_or_default();
+    let temporary =
+        path.with_file_name(format!(".{name}.partial-{}{extension}", std::process::id()));
+    let result = write(&temporary).and_then(|()| {
+        std::fs::rename(&temporary, path).map_err(|e| PlotError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })
+    });
+    if result.is_err() {
+        let _ = std::fs::remove_file(&temporary);
+    }
+    result
 }

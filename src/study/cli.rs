@@ -246,9 +246,14 @@ pub fn run_study_file(args: &StudyArgs, file: &StudyFile) -> anyhow::Result<()> 
     });
     // written before anything is printed, reported after the table: the cases ran either way
     let written = write_json(&dir.join("summary.json"), &summary);
+    // figures that cannot be written to disk (a full disk) fail the study like its summary;
+    // a figure the data does not allow is a warning
+    let mut figures_not_written = None;
     if options.plots && written.is_ok() {
-        if let Err(e) = super::figures::write_figures(&dir, &file.study.name, &ok) {
-            eprintln!("warning: plots not written: {e}");
+        match super::figures::write_figures(&dir, &file.study.name, &ok) {
+            Ok(_) => {}
+            Err(e @ crate::plot::PlotError::Io { .. }) => figures_not_written = Some(e),
+            Err(e) => eprintln!("warning: plots not written: {e}"),
         }
     }
     if run.json {
@@ -304,6 +309,12 @@ pub fn run_study_file(args: &StudyArgs, file: &StudyFile) -> anyhow::Result<()> 
         );
     }
     exit_if_failed(&ok, &errors);
+    if let Some(e) = figures_not_written {
+        anyhow::bail!(
+            "the figures could not be written: {e}; the cases ran and their summary is in {}",
+            dir.join("summary.json").display()
+        );
+    }
     Ok(())
 }
 
