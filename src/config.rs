@@ -149,7 +149,7 @@ impl SolverConfig {
         if self.dt_s > self.duration_s {
             return Err(InvalidField::new(
                 "solver.dt_s",
-                self.dt_s,
+                crate::error::number(self.dt_s),
                 format!(
                     "must not exceed solver.duration_s = {} s: one step would run past the \
                      end and skip everything in between",

@@ -126,7 +126,11 @@ impl ConfigError {
 pub fn require_positive(path: &str, value: f64) -> Result<f64, InvalidField> {
     require_finite(path, value)?;
     if value <= 0.0 {
-        return Err(InvalidField::new(path, value, "must be greater than zero"));
+        return Err(InvalidField::new(
+            path,
+            number(value),
+            "must be greater than zero",
+        ));
     }
     Ok(value)
 }
@@ -135,15 +139,34 @@ pub fn require_positive(path: &str, value: f64) -> Result<f64, InvalidField> {
 pub fn require_non_negative(path: &str, value: f64) -> Result<f64, InvalidField> {
     require_finite(path, value)?;
     if value < 0.0 {
-        return Err(InvalidField::new(path, value, "must not be negative"));
+        return Err(InvalidField::new(
+            path,
+            number(value),
+            "must not be negative",
+        ));
     }
     Ok(value)
+}
+
+/// A refused number as written in messages: as Rust prints it, but in exponent form past
+/// 1e16 and below 1e-16 (`1e300`, not three hundred digits).
+pub fn number(value: f64) -> String {
+    let magnitude = value.abs();
+    if magnitude.is_finite() && (magnitude >= 1e16 || (magnitude > 0.0 && magnitude < 1e-16)) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
 }
 
 /// Checks that `value` is finite; returns it.
 pub fn require_finite(path: &str, value: f64) -> Result<f64, InvalidField> {
     if !value.is_finite() {
-        return Err(InvalidField::new(path, value, "must be a finite number"));
+        return Err(InvalidField::new(
+            path,
+            number(value),
+            "must be a finite number",
+        ));
     }
     Ok(value)
 }
@@ -166,7 +189,7 @@ pub fn require_in_range(
         };
         return Err(InvalidField::new(
             path,
-            value,
+            number(value),
             format!("must lie in [{min:e}, {max:e}]{unit}"),
         ));
     }

@@ -304,6 +304,11 @@ fn bad_solver_damping_and_load_values_are_refused() {
             with_line("[solver]", "dt_s", "dt_s = -1.0e-3"),
             vec!["solver.dt_s", "-0.001", "greater than zero"],
         ),
+        // a huge number is written as 1e300, not three hundred digits
+        (
+            with_line("[solver]", "dt_s", "dt_s = 1e300"),
+            vec!["`solver.dt_s` = 1e300: must not exceed"],
+        ),
         (
             with_line("[solver]", "dt_s", "dt_s = nan"),
             vec!["solver.dt_s", "NaN", "finite"],

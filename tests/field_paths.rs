@@ -89,6 +89,32 @@ fn every_module_names_the_full_path() {
             "solver.dt_s",
             "0.05",
         ),
+        // values past any charge, sea or water: a typo, not a run (1e200 as the added-mass
+        // coefficient ran to the end; 1e7 m deep was refused by `bubble.initial_radius_m`)
+        (
+            "mass_kg = 100.0",
+            "mass_kg = 1.0e12",
+            "bubble.mass_kg",
+            "1000000000000",
+        ),
+        (
+            "depth_m = 75.0",
+            "depth_m = 1.0e7",
+            "bubble.depth_m",
+            "10000000",
+        ),
+        (
+            "density_kg_m3 = 1025.0",
+            "density_kg_m3 = 1.0e9",
+            "hydro.density_kg_m3",
+            "1000000000",
+        ),
+        (
+            "density_kg_m3 = 1025.0",
+            "density_kg_m3 = 1025.0\nadded_mass = { model = \"constant\", coefficient = 1.0e200 }",
+            "hydro.added_mass.coefficient",
+            "1e200",
+        ),
         // a charge 1 m below the axis of a 7 m hull is inside it
         (
             "depth_m = 75.0",

@@ -141,9 +141,9 @@ pub struct BubbleConfig {
     /// Pentolite) or one defined in `charges`. Default "TNT".
     #[serde(default = "default_charge")]
     pub charge: String,
-    /// Charge mass, kg.
+    /// Charge mass, kg, up to 1e6.
     pub mass_kg: f64,
-    /// Charge depth below the free surface, m.
+    /// Charge depth below the free surface, m, up to 1.2e4.
     pub depth_m: f64,
     /// Charge position along x (forward), m. Default 0.
     #[serde(default)]
@@ -272,6 +272,14 @@ impl BubbleConfig {
         positive("depth_m", self.depth_m)?;
         finite("x_m", self.x_m)?;
         finite("y_m", self.y_m)?;
+        // ours: far past any charge tested under water (1 t TNT is a large one) and the
+        // deepest sea (11 km); past them the similitude is extrapolated beyond meaning and a
+        // typo was refused by a field the user did not write (`initial_radius_m`)
+        let range = crate::error::require_in_range;
+        range("mass_kg", self.mass_kg, 0.0, 1e6, "kg")?;
+        range("depth_m", self.depth_m, 0.0, 1.2e4, "m")?;
+        range("x_m", self.x_m, -1e5, 1e5, "m")?;
+        range("y_m", self.y_m, -1e5, 1e5, "m")?;
         finite("detonation_time_s", self.detonation_time_s)?;
         positive("water.density_kg_m3", self.water.density_kg_m3)?;
         positive(

@@ -216,23 +216,45 @@ impl HydroConfig {
         if self.name.trim().is_empty() {
             return Err(InvalidField::new("name", "\"\"", "must not be empty"));
         }
+        // the upper bounds are ours, a hundred times past water and past the coefficients of
+        // any section (potential-flow C_a of a circle 1, C_d of bluff bodies about 1): a value
+        // past them is a typo (1e200 ran to the end with 4.7e202 kJ given to the hull)
+        let range = crate::error::require_in_range;
         positive("density_kg_m3", self.density_kg_m3)?;
+        range("density_kg_m3", self.density_kg_m3, 1.0, 1e5, "kg/m³")?;
         positive("kinematic_viscosity_m2_s", self.kinematic_viscosity_m2_s)?;
+        range(
+            "kinematic_viscosity_m2_s",
+            self.kinematic_viscosity_m2_s,
+            0.0,
+            1.0,
+            "m²/s",
+        )?;
         positive("gravity_m_s2", self.gravity_m_s2)?;
+        range("gravity_m_s2", self.gravity_m_s2, 0.0, 1e3, "m/s²")?;
         match self.added_mass {
             AddedMassConfig::Constant { coefficient } => {
                 non_negative("added_mass.coefficient", coefficient)?;
+                range("added_mass.coefficient", coefficient, 0.0, 100.0, "")?;
             }
             AddedMassConfig::Lewis3d {
                 sectional_coefficient,
             } => {
                 non_negative("added_mass.sectional_coefficient", sectional_coefficient)?;
+                range(
+                    "added_mass.sectional_coefficient",
+                    sectional_coefficient,
+                    0.0,
+                    100.0,
+                    "",
+                )?;
             }
         }
         match self.drag {
             DragConfig::Off => {}
             DragConfig::Constant { coefficient } => {
                 non_negative("drag.coefficient", coefficient)?;
+                range("drag.coefficient", coefficient, 0.0, 100.0, "")?;
             }
             DragConfig::Oscillatory {
                 reference_period_s,
