@@ -274,12 +274,11 @@ impl BubbleConfig {
         finite("y_m", self.y_m)?;
         // ours: far past any charge tested under water (1 t TNT is a large one) and the
         // deepest sea (11 km); past them the similitude is extrapolated beyond meaning and a
-        // typo was refused by a field the user did not write (`initial_radius_m`)
+        // typo was refused by a field the user did not write (`initial_radius_m`). A charge
+        // far away along x or y is allowed: its load vanishes, which the tests use
         let range = crate::error::require_in_range;
         range("mass_kg", self.mass_kg, 0.0, 1e6, "kg")?;
         range("depth_m", self.depth_m, 0.0, 1.2e4, "m")?;
-        range("x_m", self.x_m, -1e5, 1e5, "m")?;
-        range("y_m", self.y_m, -1e5, 1e5, "m")?;
         finite("detonation_time_s", self.detonation_time_s)?;
         positive("water.density_kg_m3", self.water.density_kg_m3)?;
         positive(
