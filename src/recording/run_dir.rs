@@ -142,9 +142,10 @@ impl RunDirectory {
         self.path.join("summary.json")
     }
 
-    /// Writes the resolved configuration.
+    /// Writes the resolved configuration, atomically (a full disk left 0-byte `config.toml`
+    /// files in the cases that started after it filled).
     pub fn write_config(&self, toml_text: &str) -> Result<(), RecordingError> {
-        write(&self.config(), toml_text.as_bytes())
+        write_atomically(&self.config(), toml_text.as_bytes())
     }
 
     /// Writes `summary.json` atomically (a temporary file renamed over it): a reader sees the
@@ -165,13 +166,6 @@ impl RunDirectory {
         summary["report"] = report;
         self.write_summary(&summary)
     }
-}
-
-fn write(path: &Path, bytes: &[u8]) -> Result<(), RecordingError> {
-    std::fs::write(path, bytes).map_err(|e| RecordingError::Io {
-        path: path.to_path_buf(),
-        source: e,
-    })
 }
 
 /// Writes `value` as pretty JSON to `path` atomically, see [`write_atomically`].
