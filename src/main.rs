@@ -436,7 +436,12 @@ fn dispatch(cli: Cli) -> Result<()> {
         Some(Command::Replay { mcap, rrd }) => {
             whipsim::recording::check_output_file("--rrd", &rrd, &[&mcap])?;
             let stats = whipsim::recording::replay::replay(&mcap, &rrd)?;
-            println!("wrote {} ({stats:?})", rrd.display());
+            println!(
+                "wrote {} ({} messages, {} steps)",
+                rrd.display(),
+                stats.messages,
+                stats.steps
+            );
             Ok(())
         }
         Some(Command::Export {

@@ -187,6 +187,28 @@ fn command_line_values_out_of_range_are_bad_input_and_name_the_option() {
             "{args:?} names the file: {stderr}"
         );
     }
+    // a sweep's point or chunk out of range (a Slurm array task given a wrong index) was a
+    // run failure (exit 1)
+    let sweep = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/studies/sweeps/standoff_depth.toml"
+    );
+    for (args, option) in [
+        (vec!["--point", "99999"], "`--point` = 99999"),
+        (vec!["--chunk", "99999"], "`--chunk` = 99999"),
+        (
+            vec!["--chunk", "0", "--chunk-size", "0"],
+            "`--chunk-size` = 0",
+        ),
+    ] {
+        let command: Vec<&str> = ["sweep", sweep, "--out", "sweeps"]
+            .into_iter()
+            .chain(args.iter().copied())
+            .collect();
+        let (status, stderr) = whipsim_in(&dir, &command);
+        assert_eq!(status, Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(option), "{args:?}: {stderr}");
+    }
     let (status, stderr) = whipsim_in(
         &dir,
         &["run", "--record", "summary", "--out", "/proc/whipsim-nope"],

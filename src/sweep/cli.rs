@@ -7,6 +7,7 @@ use super::exec::{is_done, run_points};
 use super::plan::SweepPlan;
 use super::slurm::{self, ArrayJob, SlurmOptions};
 use super::store::{PointResult, SweepDir};
+use crate::error::InvalidField;
 use anyhow::Context;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
@@ -130,7 +131,8 @@ pub fn sweep_main(args: &SweepArgs) -> anyhow::Result<()> {
         return Ok(());
     }
     if args.chunk_size == 0 {
-        anyhow::bail!("--chunk-size 0: at least 1 point per chunk");
+        // bad command-line values are bad input (exit status 2), named by their option
+        return Err(InvalidField::new("--chunk-size", 0, "at least 1 point per chunk").into());
     }
     if args.slurm {
         let pending: Vec<usize> = (0..n)
@@ -180,18 +182,28 @@ pub fn sweep_main(args: &SweepArgs) -> anyhow::Result<()> {
     let indices: Vec<usize> = match (args.point, args.chunk) {
         (Some(p), _) => {
             if p >= n {
-                anyhow::bail!("--point {p}: the sweep has points 0..{}", n - 1);
+                return Err(InvalidField::new(
+                    "--point",
+                    p,
+                    format!("the sweep has points 0..{}", n - 1),
+                )
+                .into());
             }
             vec![p]
         }
         (None, Some(c)) => {
             let start = c.saturating_mul(args.chunk_size);
             if start >= n {
-                anyhow::bail!(
-                    "--chunk {c}: with --chunk-size {} the sweep has chunks 0..{}",
-                    args.chunk_size,
-                    (n - 1) / args.chunk_size
-                );
+                return Err(InvalidField::new(
+                    "--chunk",
+                    c,
+                    format!(
+                        "with --chunk-size {} the sweep has chunks 0..{}",
+                        args.chunk_size,
+                        (n - 1) / args.chunk_size
+                    ),
+                )
+                .into());
             }
             (start..(start + args.chunk_size).min(n)).collect()
         }
