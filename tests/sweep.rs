@@ -225,7 +225,13 @@ fn bad_paths_and_values_are_refused_before_anything_runs() {
     let cases = [
         (
             "[[parameter]]\npath = \"bubble.mas_kg\"\nvalues = [1.0]\n",
-            vec!["point p0000", "bubble.mas_kg = 1", "mas_kg"],
+            // named by the key and the parameter that set it, not by a line of the point's
+            // merged text (which used to be quoted: `TOML parse error at line 34`)
+            vec![
+                "point p0000",
+                "bubble.mas_kg = 1",
+                "`bubble.mas_kg` (set by parameter[0] `bubble.mas_kg`): unknown field `mas_kg`",
+            ],
         ),
         (
             "[[parameter]]\npath = \"bubble.mass_kg\"\nvalues = [10.0, -5.0]\n",
@@ -253,6 +259,10 @@ fn bad_paths_and_values_are_refused_before_anything_runs() {
         let out = whipsim(&["sweep", sweep.to_str().unwrap(), "--out", "o"], &dir);
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(!out.status.success(), "case {k} accepted");
+        assert!(
+            !err.contains("line "),
+            "case {k}: a merged line is quoted: {err}"
+        );
         for e in expected {
             assert!(err.contains(e), "case {k}: `{e}` not in: {err}");
         }

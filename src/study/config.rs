@@ -278,7 +278,7 @@ pub fn field_origin(case_index: usize, set: Option<&toml::Table>, path: &str) ->
 /// `offset` of a TOML document written by `toml::to_string` (one `key = value` per line, a
 /// `[table]` or `[[array]]` header before its keys): the header above it, and the key of the
 /// line when it is a `key = value` line.
-fn key_path_at(text: &str, offset: usize) -> Option<String> {
+pub(crate) fn key_path_at(text: &str, offset: usize) -> Option<String> {
     let offset = offset.min(text.len());
     let line_start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
     let line_end = text[offset..].find('\n').map_or(text.len(), |i| offset + i);

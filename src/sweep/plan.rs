@@ -210,7 +210,28 @@ fn point_config(
     table.insert("name".into(), toml::Value::String(name.to_string()));
     let parse = |t: &toml::Table| -> Result<RunConfig, String> {
         let text = toml::to_string(t).map_err(|e| e.to_string())?;
-        RunConfig::from_toml(&text, "the point's config").map_err(|e| e.to_string())
+        // the text is the point's merged config, not a file of the user's: the refusal names
+        // the key's path (and the parameter that set it), not a line of that text
+        toml::from_str(&text).map_err(|e: toml::de::Error| {
+            let at = e
+                .span()
+                .and_then(|span| crate::study::config::key_path_at(&text, span.start));
+            let by = at.as_deref().and_then(|key| {
+                parameters
+                    .iter()
+                    .enumerate()
+                    .find(|(_, p)| p.path == key || key.starts_with(&format!("{}.", p.path)))
+            });
+            match (at, by) {
+                (Some(key), Some((i, p))) => format!(
+                    "`{key}` (set by parameter[{i}] `{}`): {}",
+                    p.path,
+                    e.message().trim_end()
+                ),
+                (Some(key), None) => format!("`{key}`: {}", e.message().trim_end()),
+                _ => format!("the point's config: {}", e.message().trim_end()),
+            }
+        })
     };
     let mut config = parse(&table)?;
     let derived: Vec<(&Parameter, f64)> = parameters
