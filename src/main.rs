@@ -362,9 +362,11 @@ fn dispatch(cli: Cli) -> Result<()> {
                 Some(path) => bubble_section(path)?,
                 None => {
                     let (Some(mass), Some(depth)) = (mass, depth) else {
-                        anyhow::bail!(
-                            "give --mass and --depth, or --config FILE with a [bubble] section"
-                        );
+                        return Err(bad_option(
+                            "--mass, --depth",
+                            "missing",
+                            "give --mass and --depth, or --config FILE with a [bubble] section",
+                        ));
                     };
                     whipsim::bubble::BubbleConfig::new("TNT", mass, depth)
                 }
@@ -380,13 +382,17 @@ fn dispatch(cli: Cli) -> Result<()> {
             }
             let both = model.as_deref() == Some("both");
             if let Some(model) = model.filter(|m| m != "both") {
-                cfg.model = model.parse().map_err(anyhow::Error::msg)?;
+                cfg.model = model
+                    .parse()
+                    .map_err(|e: String| bad_option("--model", &model, e))?;
             }
             if let Some(calibrate) = calibrate {
                 cfg.calibrate = match calibrate.as_str() {
                     "period" => whipsim::bubble::CalibrationTarget::Period,
                     "radius" => whipsim::bubble::CalibrationTarget::Radius,
-                    other => anyhow::bail!("--calibrate `{other}`: use `period` or `radius`"),
+                    other => {
+                        return Err(bad_option("--calibrate", other, "use `period` or `radius`"))
+                    }
                 };
             }
             if let Some(eta) = retention {
@@ -396,7 +402,9 @@ fn dispatch(cli: Cli) -> Result<()> {
                 cfg.energy_retention_of = match of.as_str() {
                     "total" => whipsim::bubble::RetentionOf::Total,
                     "gas" => whipsim::bubble::RetentionOf::Gas,
-                    other => anyhow::bail!("--retention-of `{other}`: use `total` or `gas`"),
+                    other => {
+                        return Err(bad_option("--retention-of", other, "use `total` or `gas`"))
+                    }
                 };
             }
             if water_depth.is_some() {
@@ -489,6 +497,11 @@ fn dispatch(cli: Cli) -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// A command-line value refused: bad input (exit status 2), named by its option.
+fn bad_option(option: &str, value: &str, reason: impl Into<String>) -> anyhow::Error {
+    whipsim::error::InvalidField::new(option, value, reason).into()
 }
 
 /// The `[bubble]` table of a run config, or the `[base.bubble]` table of a study file.

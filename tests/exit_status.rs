@@ -187,6 +187,20 @@ fn command_line_values_out_of_range_are_bad_input_and_name_the_option() {
             "{args:?} names the file: {stderr}"
         );
     }
+    // the bubble calculator's words were a run failure (exit 1)
+    for (args, option) in [
+        (vec!["--model", "foo"], "`--model` = foo"),
+        (vec!["--calibrate", "x"], "`--calibrate` = x"),
+        (vec!["--retention-of", "x"], "`--retention-of` = x"),
+    ] {
+        let command: Vec<&str> = ["bubble", "--mass", "100", "--depth", "50"]
+            .into_iter()
+            .chain(args.iter().copied())
+            .collect();
+        let (status, stderr) = whipsim_in(&dir, &command);
+        assert_eq!(status, Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(option), "{args:?}: {stderr}");
+    }
     // a sweep's point or chunk out of range (a Slurm array task given a wrong index) was a
     // run failure (exit 1)
     let sweep = concat!(
