@@ -152,6 +152,11 @@ fn command_line_values_out_of_range_are_bad_input_and_name_the_option() {
         // the layout and the viewer were checked only once a case had started (the run
         // folder existed, `--layout` exited 1 as a run failure); port 1 has no listener
         (vec!["--layout", "nope"], "`--layout` = nope"),
+        // the main job takes 6000 steps: a trace past them recorded nothing, silently
+        (
+            vec!["--trace-steps", "7000..7010"],
+            "past the end: the longest case takes 6000 steps",
+        ),
         (vec!["--connect", "127.0.0.1:1"], "not a viewer URL"),
         (
             vec!["--connect", "rerun+http://127.0.0.1:1/proxy"],

@@ -12,6 +12,7 @@ mod embedded;
 pub mod failure;
 pub mod figures;
 pub mod probe;
+pub mod refusal;
 pub mod runner;
 
 pub use cli::{run_args, study_main, StudyArgs};

@@ -4,6 +4,7 @@
 
 use super::config::{Case, StudyFile, StudyHeader};
 use super::probe::{Histories, StudyProbe};
+pub use super::refusal::{all_refused, CaseError};
 use crate::damping::ModeRef;
 use crate::force::EnergyRole;
 use crate::identification::{identify_damping, DecaySettings};
@@ -559,48 +560,6 @@ pub fn run_case(
     })
 }
 
-/// A case that did not start (its setup was refused or failed), in words, and whether the
-/// reason was bad input (exit status 2) rather than a failure of the run (exit status 1).
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-#[serde(into = "String")]
-pub struct CaseError {
-    /// The reason with its causes, on one line.
-    pub message: String,
-    /// The reason is bad input: a refused field or a config that does not parse.
-    pub bad_input: bool,
-}
-
-impl CaseError {
-    /// The error of `error`, classified as [`crate::exit::status_of`] classifies it.
-    pub fn of(error: &anyhow::Error) -> Self {
-        CaseError {
-            // each cause once (`file: No space left on device (os error 28)`, not twice)
-            message: crate::exit::one_line(error),
-            bad_input: crate::exit::status_of(error) == crate::exit::BAD_INPUT,
-        }
-    }
-
-    /// The same error with `context` in front of its message.
-    pub fn within(self, context: &str) -> Self {
-        CaseError {
-            message: format!("{context}: {}", self.message),
-            ..self
-        }
-    }
-}
-
-impl std::fmt::Display for CaseError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.message)
-    }
-}
-
-impl From<CaseError> for String {
-    fn from(e: CaseError) -> String {
-        e.message
-    }
-}
-
 /// Runs every case of `file`, `options.jobs` at a time. Returns the outcomes in case order
 /// (failed setups as errors).
 pub fn run_study(
@@ -637,13 +596,7 @@ pub fn run_study(
         anyhow::bail!("the study `{}` has no case", file.study.name);
     }
     // bad input in any case is refused before the run folder exists (nothing is left behind)
-    for case in &cases {
-        Scenario::precheck(&case.config, options.size_limit)
-            .map_err(|e: SetupError| case.locate_setup_error(e))
-            .map_err(|e: SetupError| {
-                anyhow::Error::new(e).context(format!("case `{}`", case.name))
-            })?;
-    }
+    super::refusal::check_cases(&cases, options)?;
     let study = file.study.name.clone();
     // the folders this run creates, removed again if every case is refused at set-up
     let created: Vec<PathBuf> = [options.root.clone(), options.root.join(&study)]
@@ -730,12 +683,6 @@ pub fn run_study(
         }
     }
     Ok((run_id, outcomes))
-}
-
-/// Whether every case was refused at set-up for bad input (none ran): the study writes no
-/// summary, figures or folder then, and exits with status 2.
-pub fn all_refused(outcomes: &[Result<CaseOutcome, CaseError>]) -> bool {
-    !outcomes.is_empty() && outcomes.iter().all(|o| matches!(o, Err(e) if e.bad_input))
 }
 
 /// The folder a study run writes its own summary and plots to.
