@@ -531,3 +531,24 @@ fn a_figure_that_cannot_be_written_fails_the_study_and_leaves_no_truncated_file(
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A damping budget that lists a study that does not exist used to run the studies before it
+/// (their folders and recordings written) and then fail with exit 1; it is refused before
+/// anything runs, naming the entry.
+#[test]
+fn a_budget_with_an_unknown_study_is_refused_before_any_study_runs() {
+    let dir = work_dir("budget");
+    std::fs::write(
+        dir.join("budget.toml"),
+        "name = \"budget_probe\"\nstudies = [\"dry_whipping\", \"no_such_study\"]\n",
+    )
+    .expect("write budget");
+    let (status, stderr) = whipsim_in(&dir, &["run", "--config", "budget.toml", "--jobs", "1"]);
+    assert_eq!(status, Some(2), "{stderr}");
+    assert!(
+        stderr.contains("`studies[1]` = no_such_study") && !stderr.contains("completed"),
+        "{stderr}"
+    );
+    assert!(!dir.join("recordings").exists(), "nothing ran");
+    let _ = std::fs::remove_dir_all(&dir);
+}

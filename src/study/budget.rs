@@ -28,7 +28,12 @@ pub fn budget_run(
     embedded: &Embedded,
 ) -> anyhow::Result<()> {
     let budget: BudgetFile =
-        toml::from_str(text).map_err(|e| anyhow::anyhow!("damping budget file: {e}"))?;
+        toml::from_str(text).map_err(|e| crate::error::ConfigError::Parse {
+            source_name: path.map_or("the damping budget file".into(), |p| {
+                p.display().to_string()
+            }),
+            message: e.to_string(),
+        })?;
     // before any folder exists
     super::config::check_folder_name("name", &budget.name)?;
     let run = &args.run;
@@ -59,15 +64,24 @@ pub fn budget_run(
     }
     let stop = Arc::new(AtomicBool::new(false));
     crate::recording::install_interrupt_handler(stop.clone()).ok();
+    // every study found and every case checked before the first one runs: a study that does
+    // not exist, or a refused case in the last one, used to be found after the others ran
+    let mut files = Vec::new();
+    for (i, name) in budget.studies.iter().enumerate() {
+        let (text, source) = embedded.study(name, path).map_err(|e| {
+            crate::error::InvalidField::new(format!("studies[{i}]"), name, e.to_string())
+        })?;
+        let file = StudyFile::from_toml(&text, &source)?;
+        let cases = file.cases()?;
+        super::refusal::check_cases(&cases, &options)
+            .map_err(|e| e.context(format!("study `{name}`")))?;
+        files.push((name, source, file, cases.len()));
+    }
     let mut all: Vec<CaseOutcome> = Vec::new();
     let mut errors = Vec::new();
-    for name in &budget.studies {
-        let (text, source) = embedded
-            .study(name, path)
-            .map_err(|e| anyhow::anyhow!("damping budget: {e}"))?;
-        let file = StudyFile::from_toml(&text, &source)?;
-        eprintln!("study {name} ({source}): {} case(s)", file.cases()?.len());
-        let (_, outcomes) = run_study(&file, &options, stop.clone())?;
+    for (name, source, file, count) in &files {
+        eprintln!("study {name} ({source}): {count} case(s)");
+        let (_, outcomes) = run_study(file, &options, stop.clone())?;
         for o in outcomes {
             match o {
                 Ok(mut o) => {
