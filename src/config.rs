@@ -149,7 +149,7 @@ impl SolverConfig {
         if self.dt_s > self.duration_s {
             return Err(InvalidField::new(
                 "solver.dt_s",
-                self.dt_s,
+                crate::error::number(self.dt_s),
                 format!(
                     "must not exceed solver.duration_s = {} s: one step would run past the \
                      end and skip everything in between",
@@ -182,6 +182,28 @@ impl SolverConfig {
                 "solver.newton.max_iterations",
                 0,
                 "at least one Newton iteration is needed",
+            ));
+        }
+        if n.max_iterations > crate::preflight::ranges::MAX_NEWTON_ITERATIONS {
+            return Err(InvalidField::new(
+                "solver.newton.max_iterations",
+                n.max_iterations,
+                format!(
+                    "at most {}: a step not converged by then will not be, and the flight \
+                     recorder keeps every iteration's residual and increment vectors",
+                    crate::preflight::ranges::MAX_NEWTON_ITERATIONS
+                ),
+            ));
+        }
+        if n.max_backtracks > crate::preflight::ranges::MAX_BACKTRACKS {
+            return Err(InvalidField::new(
+                "solver.newton.max_backtracks",
+                n.max_backtracks,
+                format!(
+                    "at most {}: 2^-{} of a step is below the resolution of f64",
+                    crate::preflight::ranges::MAX_BACKTRACKS,
+                    crate::preflight::ranges::MAX_BACKTRACKS
+                ),
             ));
         }
         require_non_negative(
@@ -302,21 +324,42 @@ pub struct Environment {
     pub hull_axis_depth_m: f64,
 }
 
+/// Largest config, study or sweep file read, bytes (16 MiB): the shipped ones are a few kB; a
+/// larger file is a mistake (a data file, a device such as `/dev/zero` that never ends).
+pub const MAX_CONFIG_BYTES: u64 = 16 << 20;
+
 /// Reads a config file as text: a read error names the path, text that is not UTF-8 names
-/// the byte offset of the first invalid byte.
+/// the byte offset of the first invalid byte, a file past [`MAX_CONFIG_BYTES`] is refused
+/// after reading no more than that.
 pub fn read_text(path: &std::path::Path) -> Result<String, ConfigError> {
-    let io = |message: String| ConfigError::Io {
+    read_bounded(path, MAX_CONFIG_BYTES).map_err(|message| ConfigError::Io {
         path: path.display().to_string(),
         message,
-    };
-    let bytes = std::fs::read(path).map_err(|e| io(e.to_string()))?;
+    })
+}
+
+/// Reads `path` as UTF-8 text of at most `limit` bytes; the error is the reason in words
+/// (without the path).
+pub fn read_bounded(path: &std::path::Path, limit: u64) -> Result<String, String> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let mut bytes = Vec::new();
+    file.take(limit + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| e.to_string())?;
+    if bytes.len() as u64 > limit {
+        return Err(format!(
+            "larger than {} MiB: not a whipsim text file (give the TOML or CSV file itself)",
+            limit >> 20
+        ));
+    }
     String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();
         let line = 1 + e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count();
-        io(format!(
+        format!(
             "not UTF-8 text: invalid byte 0x{:02x} at byte offset {at} (line {line})",
             e.as_bytes()[at]
-        ))
+        )
     })
 }
 

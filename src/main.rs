@@ -270,9 +270,25 @@ fn recover(path: &std::path::Path, json: bool) -> Result<()> {
     use whipsim::recording::recover::RecoveryAction;
     let files = whipsim::recording::recover::recover(path)
         .with_context(|| format!("recovering {}", path.display()))?;
+    let failed = files
+        .iter()
+        .filter(|f| matches!(f.action, RecoveryAction::Unrecoverable { .. }))
+        .count();
+    let outcome = || {
+        if failed == 0 {
+            Ok(())
+        } else {
+            Err(anyhow::anyhow!(
+                "{failed} of {} file(s) under {} could not be recovered (left as they were; \
+                 see above)",
+                files.len(),
+                path.display()
+            ))
+        }
+    };
     if json {
         println!("{}", serde_json::to_string_pretty(&files)?);
-        return Ok(());
+        return outcome();
     }
     for f in &files {
         match &f.action {
@@ -293,9 +309,12 @@ fn recover(path: &std::path::Path, json: bool) -> Result<()> {
                     damaged.display()
                 );
             }
+            RecoveryAction::Unrecoverable { reason } => {
+                println!("failed    {}: {reason}", f.path.display())
+            }
         }
     }
-    Ok(())
+    outcome()
 }
 
 /// Builds a scenario within the size limit, announcing a large model's cost first.
@@ -343,9 +362,11 @@ fn dispatch(cli: Cli) -> Result<()> {
                 Some(path) => bubble_section(path)?,
                 None => {
                     let (Some(mass), Some(depth)) = (mass, depth) else {
-                        anyhow::bail!(
-                            "give --mass and --depth, or --config FILE with a [bubble] section"
-                        );
+                        return Err(bad_option(
+                            "--mass, --depth",
+                            "missing",
+                            "give --mass and --depth, or --config FILE with a [bubble] section",
+                        ));
                     };
                     whipsim::bubble::BubbleConfig::new("TNT", mass, depth)
                 }
@@ -361,13 +382,17 @@ fn dispatch(cli: Cli) -> Result<()> {
             }
             let both = model.as_deref() == Some("both");
             if let Some(model) = model.filter(|m| m != "both") {
-                cfg.model = model.parse().map_err(anyhow::Error::msg)?;
+                cfg.model = model
+                    .parse()
+                    .map_err(|e: String| bad_option("--model", &model, e))?;
             }
             if let Some(calibrate) = calibrate {
                 cfg.calibrate = match calibrate.as_str() {
                     "period" => whipsim::bubble::CalibrationTarget::Period,
                     "radius" => whipsim::bubble::CalibrationTarget::Radius,
-                    other => anyhow::bail!("--calibrate `{other}`: use `period` or `radius`"),
+                    other => {
+                        return Err(bad_option("--calibrate", other, "use `period` or `radius`"))
+                    }
                 };
             }
             if let Some(eta) = retention {
@@ -377,7 +402,9 @@ fn dispatch(cli: Cli) -> Result<()> {
                 cfg.energy_retention_of = match of.as_str() {
                     "total" => whipsim::bubble::RetentionOf::Total,
                     "gas" => whipsim::bubble::RetentionOf::Gas,
-                    other => anyhow::bail!("--retention-of `{other}`: use `total` or `gas`"),
+                    other => {
+                        return Err(bad_option("--retention-of", other, "use `total` or `gas`"))
+                    }
                 };
             }
             if water_depth.is_some() {
@@ -415,8 +442,14 @@ fn dispatch(cli: Cli) -> Result<()> {
             Ok(())
         }
         Some(Command::Replay { mcap, rrd }) => {
+            whipsim::recording::check_output_file("--rrd", &rrd, &[&mcap])?;
             let stats = whipsim::recording::replay::replay(&mcap, &rrd)?;
-            println!("wrote {} ({stats:?})", rrd.display());
+            println!(
+                "wrote {} ({} messages, {} steps)",
+                rrd.display(),
+                stats.messages,
+                stats.steps
+            );
             Ok(())
         }
         Some(Command::Export {
@@ -424,6 +457,10 @@ fn dispatch(cli: Cli) -> Result<()> {
             format,
             out,
         }) => {
+            if let (Some(out), Ok(input)) = (&out, whipsim::recording::export::mcap_path(&run_dir))
+            {
+                whipsim::recording::check_output_file("--out", out, &[&input])?;
+            }
             let stats = whipsim::recording::export::export(&run_dir, format, out.as_deref())?;
             println!(
                 "wrote {} ({} rows, {} columns)",
@@ -437,6 +474,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             // a case folder stands for its run.mcap, as for export and replay
             let a = whipsim::recording::export::mcap_path(&a)?;
             let b = whipsim::recording::export::mcap_path(&b)?;
+            whipsim::recording::check_output_file("--rrd", &rrd, &[&a, &b])?;
             let comparison = whipsim::recording::compare::compare(&a, &b, Some(&rrd))?;
             print!("{}", comparison.table());
             println!("overlay: {}", rrd.display());
@@ -447,8 +485,7 @@ fn dispatch(cli: Cli) -> Result<()> {
         Some(Command::Config { config }) => {
             let (text, name) = match &config {
                 Some(path) => (
-                    std::fs::read_to_string(path)
-                        .with_context(|| format!("cannot read {}", path.display()))?,
+                    whipsim::config::read_text(path)?,
                     path.display().to_string(),
                 ),
                 None => (DEFAULT_STUDY.to_string(), "<embedded default>".to_string()),
@@ -462,13 +499,20 @@ fn dispatch(cli: Cli) -> Result<()> {
     }
 }
 
+/// A command-line value refused: bad input (exit status 2), named by its option.
+fn bad_option(option: &str, value: &str, reason: impl Into<String>) -> anyhow::Error {
+    whipsim::error::InvalidField::new(option, value, reason).into()
+}
+
 /// The `[bubble]` table of a run config, or the `[base.bubble]` table of a study file.
 fn bubble_section(path: &std::path::Path) -> anyhow::Result<whipsim::bubble::BubbleConfig> {
     use serde::Deserialize;
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
+    let text = whipsim::config::read_text(path)?;
     let table: toml::Table =
-        toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        toml::from_str(&text).map_err(|e| whipsim::error::ConfigError::Parse {
+            source_name: path.display().to_string(),
+            message: e.to_string(),
+        })?;
     let (field, value) = match (
         table.get("bubble"),
         table.get("base").and_then(|b| b.get("bubble")),
@@ -480,6 +524,11 @@ fn bubble_section(path: &std::path::Path) -> anyhow::Result<whipsim::bubble::Bub
             path.display()
         ),
     };
-    whipsim::bubble::BubbleConfig::deserialize(value)
-        .map_err(|e| anyhow::anyhow!("{}: [{field}]: {e}", path.display()))
+    whipsim::bubble::BubbleConfig::deserialize(value).map_err(|e| {
+        whipsim::error::ConfigError::Parse {
+            source_name: path.display().to_string(),
+            message: format!("[{field}]: {e}"),
+        }
+        .into()
+    })
 }

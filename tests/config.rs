@@ -304,6 +304,11 @@ fn bad_solver_damping_and_load_values_are_refused() {
             with_line("[solver]", "dt_s", "dt_s = -1.0e-3"),
             vec!["solver.dt_s", "-0.001", "greater than zero"],
         ),
+        // a huge number is written as 1e300, not three hundred digits
+        (
+            with_line("[solver]", "dt_s", "dt_s = 1e300"),
+            vec!["`solver.dt_s` = 1e300: must not exceed"],
+        ),
         (
             with_line("[solver]", "dt_s", "dt_s = nan"),
             vec!["solver.dt_s", "NaN", "finite"],
@@ -326,6 +331,31 @@ fn bad_solver_damping_and_load_values_are_refused() {
                 "duration_s = 0.01\n[solver.newton]\nmax_iterations = 0",
             ),
             vec!["solver.newton.max_iterations", "= 0", "at least one"],
+        ),
+        // 100 000 iterations of a diverging step took 7 s and 2 GB (the flight recorder keeps
+        // every iteration's vectors); a million would have exhausted the memory
+        (
+            BASE.replace(
+                "duration_s = 0.01",
+                "duration_s = 0.01\n[solver.newton]\nmax_iterations = 100000",
+            ),
+            vec!["solver.newton.max_iterations", "= 100000", "at most 1000"],
+        ),
+        (
+            BASE.replace(
+                "duration_s = 0.01",
+                "duration_s = 0.01\n[solver.newton]\nmax_backtracks = 1000000",
+            ),
+            vec!["solver.newton.max_backtracks", "= 1000000", "at most 60"],
+        ),
+        // 200 000 impulses (a 13.6 MB file) took 55 s and 7.7 GB before (BASE has one)
+        (
+            format!(
+                "{BASE}{}",
+                "[[impulse]]\nnode = 3\ndof = \"w\"\npeak_force_n = 1.0\nduration_s = 0.01\n"
+                    .repeat(1000)
+            ),
+            vec!["`impulse`", "1001 impulses", "at most 1000"],
         ),
         (
             BASE.replace("zeta = 0.02", "zeta = -0.02"),
@@ -372,4 +402,36 @@ fn bad_solver_damping_and_load_values_are_refused() {
         let message = assert_refused(text, needles);
         println!("refused: {message}");
     }
+}
+
+/// A file past the size limit (here 17 MiB) and a device that never ends (`/dev/zero`, which
+/// used to be read until memory ran out) are refused after reading at most the limit, naming
+/// the file; a directory and a missing file name the OS error.
+#[test]
+fn oversized_endless_and_missing_files_are_refused_naming_the_file() {
+    use whipsim::config::{read_text, MAX_CONFIG_BYTES};
+    let dir = std::env::temp_dir().join(format!("whipsim-read-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let big = dir.join("big.toml");
+    let mut text = BASE.to_string();
+    text.push('#');
+    text.push_str(&"x".repeat(MAX_CONFIG_BYTES as usize));
+    std::fs::write(&big, &text).unwrap();
+    let small = dir.join("small.toml");
+    std::fs::write(&small, BASE).unwrap();
+    assert_eq!(read_text(&small).expect("a small file reads"), BASE);
+    for (path, reason) in [
+        (big.as_path(), "larger than 16 MiB"),
+        (std::path::Path::new("/dev/zero"), "larger than 16 MiB"),
+        (dir.as_path(), "os error 21"),
+        (dir.join("missing.toml").as_path(), "os error 2"),
+    ] {
+        let e = read_text(path).expect_err("refused").to_string();
+        assert!(
+            e.contains(&path.display().to_string()) && e.contains(reason),
+            "{}: {e}",
+            path.display()
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
 }

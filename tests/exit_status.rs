@@ -149,11 +149,24 @@ fn command_line_values_out_of_range_are_bad_input_and_name_the_option() {
         (vec!["--every", "0"], "--every"),
         (vec!["--jobs", "0"], "--jobs"),
         (vec!["--case", "all", "--case", "typo"], "`--case` = typo"),
+        // the layout and the viewer were checked only once a case had started (the run
+        // folder existed, `--layout` exited 1 as a run failure); port 1 has no listener
+        (vec!["--layout", "nope"], "`--layout` = nope"),
+        // the main job takes 6000 steps: a trace past them recorded nothing, silently
+        (
+            vec!["--trace-steps", "7000..7010"],
+            "past the end: the longest case takes 6000 steps",
+        ),
+        (vec!["--connect", "127.0.0.1:1"], "not a viewer URL"),
+        (
+            vec!["--connect", "rerun+http://127.0.0.1:1/proxy"],
+            "no Rerun viewer listens at 127.0.0.1:1",
+        ),
     ] {
         let command: Vec<&str> = ["run"]
             .into_iter()
             .chain(args.iter().copied())
-            .chain(["--record", "none"])
+            .chain(["--record", "summary"])
             .collect();
         let (status, stderr) = whipsim_in(&dir, &command);
         assert_eq!(status, Some(2), "{args:?}: {stderr}");
@@ -162,6 +175,58 @@ fn command_line_values_out_of_range_are_bad_input_and_name_the_option() {
             "{args:?} names the option: {stderr}"
         );
         assert!(!dir.join("recordings").exists(), "{args:?} wrote nothing");
+    }
+    // a file that cannot be read is bad input for every command that reads one
+    for args in [
+        vec!["config", "--config", "missing.toml"],
+        vec!["bubble", "--config", "missing.toml"],
+        vec!["modes", "--config", "missing.toml"],
+        vec!["sweep", "missing.toml", "--check"],
+        vec!["run", "--config", "/dev/zero"],
+    ] {
+        let (status, stderr) = whipsim_in(&dir, &args);
+        assert_eq!(status, Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(args[args.len() - 1].trim_start_matches("--"))
+                || stderr.contains("missing.toml"),
+            "{args:?} names the file: {stderr}"
+        );
+    }
+    // the bubble calculator's words were a run failure (exit 1)
+    for (args, option) in [
+        (vec!["--model", "foo"], "`--model` = foo"),
+        (vec!["--calibrate", "x"], "`--calibrate` = x"),
+        (vec!["--retention-of", "x"], "`--retention-of` = x"),
+    ] {
+        let command: Vec<&str> = ["bubble", "--mass", "100", "--depth", "50"]
+            .into_iter()
+            .chain(args.iter().copied())
+            .collect();
+        let (status, stderr) = whipsim_in(&dir, &command);
+        assert_eq!(status, Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(option), "{args:?}: {stderr}");
+    }
+    // a sweep's point or chunk out of range (a Slurm array task given a wrong index) was a
+    // run failure (exit 1)
+    let sweep = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/studies/sweeps/standoff_depth.toml"
+    );
+    for (args, option) in [
+        (vec!["--point", "99999"], "`--point` = 99999"),
+        (vec!["--chunk", "99999"], "`--chunk` = 99999"),
+        (
+            vec!["--chunk", "0", "--chunk-size", "0"],
+            "`--chunk-size` = 0",
+        ),
+    ] {
+        let command: Vec<&str> = ["sweep", sweep, "--out", "sweeps"]
+            .into_iter()
+            .chain(args.iter().copied())
+            .collect();
+        let (status, stderr) = whipsim_in(&dir, &command);
+        assert_eq!(status, Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(option), "{args:?}: {stderr}");
     }
     let (status, stderr) = whipsim_in(
         &dir,
@@ -173,5 +238,317 @@ fn command_line_values_out_of_range_are_bad_input_and_name_the_option() {
             && stderr.matches("os error").count() == 1,
         "the folder and the OS error, once: {stderr}"
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `replay`, `export` and `compare` create their output file: given the archive they read (or
+/// another run's archive) as the output, they used to overwrite it with the .rrd or the
+/// table. They refuse it now as bad input, naming the option, and the archive stays as it was.
+#[test]
+fn replay_export_and_compare_refuse_to_write_over_an_archive() {
+    let dir = work_dir("overwrite");
+    let config = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/studies/uniform_beam.toml"
+    ))
+    .expect("uniform_beam.toml")
+    .replace("duration_s = 2.0", "duration_s = 0.005");
+    std::fs::write(dir.join("beam.toml"), config).expect("write config");
+    for _ in 0..2 {
+        let (status, stderr) = whipsim_in(
+            &dir,
+            &[
+                "run",
+                "--config",
+                "beam.toml",
+                "--record",
+                "summary",
+                "--no-plots",
+            ],
+        );
+        assert_eq!(status, Some(0), "{stderr}");
+    }
+    let case = "recordings/uniform_beam/run-0001/run";
+    let archive = dir.join(case).join("run.mcap");
+    let other = "recordings/uniform_beam/run-0002/run/run.mcap";
+    let before = std::fs::read(&archive).expect("run.mcap");
+    let mcap = format!("{case}/run.mcap");
+    for (args, option) in [
+        (vec!["replay", "--rrd", &mcap, &mcap], "`--rrd`"),
+        (vec!["replay", "--rrd", other, &mcap], "`--rrd`"),
+        (
+            vec!["export", "--format", "csv", case, "--out", &mcap],
+            "`--out`",
+        ),
+        (vec!["compare", case, case, "--rrd", &mcap], "`--rrd`"),
+    ] {
+        let (status, stderr) = whipsim_in(&dir, &args);
+        assert_eq!(status, Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(option) && stderr.contains("would destroy"),
+            "{args:?}: {stderr}"
+        );
+        assert_eq!(
+            std::fs::read(&archive).expect("run.mcap"),
+            before,
+            "{args:?} left the archive as it was"
+        );
+    }
+    // a new output file is written as before
+    let (status, stderr) = whipsim_in(&dir, &["replay", "--rrd", "replayed.rrd", &mcap]);
+    assert_eq!(status, Some(0), "{stderr}");
+    assert!(dir.join("replayed.rrd").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `studies/uniform_beam.toml` shortened, with `edit` applied: (old, new) replacements and
+/// text appended.
+fn beam_config(replace: &[(&str, &str)], append: &str) -> String {
+    let mut text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/studies/uniform_beam.toml"
+    ))
+    .expect("uniform_beam.toml")
+    .replace("duration_s = 2.0", "duration_s = 0.005");
+    for (old, new) in replace {
+        assert!(text.contains(old), "{old}");
+        text = text.replacen(old, new, 1);
+    }
+    text + append
+}
+
+/// Refusals that need the hull (an impulse's node, a damping entry, the water's and the
+/// bubble's fields) or the full set-up (an internal device) used to come after the run folder
+/// was created: `recordings/<name>/run-NNNN/summary.json` was left holding only the error,
+/// with an empty table on the terminal, and a plain run config's field was named `base.…`.
+/// Now each is refused with the field as written in the file, exit status 2, and nothing is
+/// created.
+#[test]
+fn refusals_that_need_the_hull_or_the_set_up_leave_no_folder_and_name_the_field_as_written() {
+    let water = "[environment]\nhull_axis_depth_m = 50.0\n[hydro]\ndensity_kg_m3 = 1025.0\n";
+    let bubble = "[bubble]\ncharge = \"TNT\"\nmass_kg = 100.0\ndepth_m = 75.0\nx_m = 35.0\n";
+    let cases: Vec<(String, &str)> = vec![
+        (
+            beam_config(&[("node = 19", "node = 20")], ""),
+            "`impulse[0].node` = 20",
+        ),
+        (
+            beam_config(
+                &[(
+                    "name = \"uniform_beam\"",
+                    "name = \"uniform_beam\"\ndamping = [{ kind = \"modal\", zeta = nan }]",
+                )],
+                "",
+            ),
+            "`damping[0].zeta` = NaN",
+        ),
+        (
+            beam_config(
+                &[],
+                &water.replace("density_kg_m3 = 1025.0", "density_kg_m3 = 0.0"),
+            ),
+            "`hydro.density_kg_m3` = 0",
+        ),
+        (
+            beam_config(
+                &[],
+                &format!("{water}{}", bubble.replace("mass_kg = 100.0", "mass_kg = -1.0")),
+            ),
+            "`bubble.mass_kg` = -1",
+        ),
+        (
+            beam_config(
+                &[],
+                "[[internal.sprung_masses]]\nname = \"engine\"\nnode = 300\nmass_kg = 2.0e4\nfrequency_hz = 8.0\n",
+            ),
+            "`internal.sprung_masses[0].node` = 300",
+        ),
+    ];
+    for (config, field) in &cases {
+        let dir = work_dir("hull-refusals");
+        std::fs::write(dir.join("beam.toml"), config).expect("write config");
+        for record in ["steps", "none"] {
+            let out = Command::new(env!("CARGO_BIN_EXE_whipsim"))
+                .args(["run", "--config", "beam.toml", "--record", record])
+                .current_dir(&dir)
+                .output()
+                .expect("whipsim starts");
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            let stdout = String::from_utf8_lossy(&out.stdout);
+            assert_eq!(out.status.code(), Some(2), "{field}: {stderr}");
+            assert!(
+                stderr.contains(field) && !stderr.contains("base."),
+                "{field} as written in the file: {stderr}"
+            );
+            assert!(
+                !stdout.contains("ζ 2-node") && !stdout.contains("summary:"),
+                "{field}: no table, no summary for a run that did not start: {stdout}"
+            );
+            assert!(
+                !dir.join("recordings").exists(),
+                "{field} --record {record}: nothing created: {:?}",
+                std::fs::read_dir(dir.join("recordings").join("uniform_beam"))
+                    .map(|d| d.flatten().map(|e| e.path()).collect::<Vec<_>>())
+            );
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+/// In a study, a case whose bubble is refused stops the study before its other cases run.
+#[test]
+fn a_study_case_with_a_refused_bubble_stops_the_study_before_any_case_runs() {
+    let dir = work_dir("bubble-case");
+    let base = beam_config(&[], "");
+    let study = format!(
+        "[study]\nname = \"bubble_probe\"\n[base]\n{}\n[base.environment]\nhull_axis_depth_m = 50.0\n[base.hydro]\ndensity_kg_m3 = 1025.0\n[[case]]\nname = \"dry\"\n[[case]]\nname = \"charge_in_hull\"\nset = {{ bubble = {{ charge = \"TNT\", mass_kg = 100.0, depth_m = 50.0, x_m = 35.0 }} }}\n",
+        base.replace("name = \"uniform_beam\"\n", "")
+            .replace("[hull", "[base.hull")
+            .replace("[solver]", "[base.solver]")
+            .replace("[[impulse]]", "[[base.impulse]]")
+    );
+    std::fs::write(dir.join("study.toml"), study).expect("write study");
+    let (status, stderr) = whipsim_in(
+        &dir,
+        &[
+            "run",
+            "--config",
+            "study.toml",
+            "--record",
+            "summary",
+            "--jobs",
+            "1",
+        ],
+    );
+    assert_eq!(status, Some(2), "{stderr}");
+    assert!(
+        stderr.contains("case `charge_in_hull`")
+            && stderr.contains("case[1].set.bubble")
+            && stderr.contains("inside or touching the hull"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("completed"), "no case ran: {stderr}");
+    assert!(!dir.join("recordings").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A measured comparison whose `measured_csv` does not read used to compare the run with the
+/// embedded synthetic gauges, silently, and exit 0; it is refused now, naming the field.
+#[test]
+fn a_measured_comparison_with_a_missing_gauge_file_is_refused_not_run_on_the_synthetic_record() {
+    let dir = work_dir("gauges");
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/studies/measured_comparison.toml"
+    ))
+    .expect("measured_comparison.toml")
+    .replace("studies/data/synthetic_gauges.csv", "gauges_typo.csv");
+    std::fs::write(dir.join("comparison.toml"), text).expect("write");
+    let (status, stderr) = whipsim_in(
+        &dir,
+        &["run", "--config", "comparison.toml", "--record", "none"],
+    );
+    assert_eq!(status, Some(2), "{stderr}");
+    assert!(
+        stderr.contains("`measured_csv` = gauges_typo.csv") && stderr.contains("os error 2"),
+        "{stderr}"
+    );
+    assert!(!dir.join("recordings").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The figures of a study, written when the disk fills (here the file-size limit,
+/// RLIMIT_FSIZE, set between the size of `summary.json` and that of the largest figure, so the
+/// summary is written and a figure is not): a PNG used to be left truncated under its final
+/// name, and the study said `warning: plots not written` and exited 0. Now no figure is left
+/// half-written, and the study exits 1 naming the file and the OS error.
+#[test]
+fn a_figure_that_cannot_be_written_fails_the_study_and_leaves_no_truncated_file() {
+    let dir = work_dir("figures");
+    std::fs::write(dir.join("beam.toml"), beam_config(&[], "")).expect("write config");
+    let (status, stderr) = whipsim_in(
+        &dir,
+        &[
+            "run",
+            "--config",
+            "beam.toml",
+            "--record",
+            "none",
+            "--out",
+            "free",
+        ],
+    );
+    assert_eq!(status, Some(0), "{stderr}");
+    let size = |p: &std::path::Path| std::fs::metadata(p).expect("written").len();
+    let run = |root: &str| dir.join(root).join("uniform_beam").join("unrecorded");
+    let summary = size(&run("free").join("summary.json"));
+    let largest = std::fs::read_dir(run("free").join("figures"))
+        .expect("figures")
+        .flatten()
+        .map(|e| size(&e.path()))
+        .max()
+        .expect("a figure");
+    let limit_kib = (summary + largest) / 2 / 1024;
+    assert!(
+        summary < limit_kib * 1024 && limit_kib * 1024 < largest,
+        "summary {summary} B, largest figure {largest} B: no limit between them"
+    );
+    let script = format!(
+        "trap '' XFSZ; ulimit -f {limit_kib}; exec '{}' run --config beam.toml --record none --out full",
+        env!("CARGO_BIN_EXE_whipsim")
+    );
+    let out = Command::new("bash")
+        .arg("-c")
+        .arg(&script)
+        .current_dir(&dir)
+        .output()
+        .expect("bash starts");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("the figures could not be written")
+            && stderr.contains("os error 27")
+            && stderr.contains("figures/"),
+        "the file and the OS error: {stderr}"
+    );
+    assert!(run("full").join("summary.json").exists());
+    for entry in std::fs::read_dir(run("full").join("figures"))
+        .expect("figures")
+        .flatten()
+    {
+        let path = entry.path();
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let bytes = std::fs::read(&path).expect("readable");
+        assert!(!name.starts_with('.'), "a temporary file is left: {name}");
+        let whole = match path.extension().and_then(|e| e.to_str()) {
+            Some("png") => bytes.ends_with(b"IEND\xaeB`\x82"),
+            Some("svg") => String::from_utf8_lossy(&bytes)
+                .trim_end()
+                .ends_with("</svg>"),
+            _ => false,
+        };
+        assert!(whole, "{name} is truncated ({} bytes)", bytes.len());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A damping budget that lists a study that does not exist used to run the studies before it
+/// (their folders and recordings written) and then fail with exit 1; it is refused before
+/// anything runs, naming the entry.
+#[test]
+fn a_budget_with_an_unknown_study_is_refused_before_any_study_runs() {
+    let dir = work_dir("budget");
+    std::fs::write(
+        dir.join("budget.toml"),
+        "name = \"budget_probe\"\nstudies = [\"dry_whipping\", \"no_such_study\"]\n",
+    )
+    .expect("write budget");
+    let (status, stderr) = whipsim_in(&dir, &["run", "--config", "budget.toml", "--jobs", "1"]);
+    assert_eq!(status, Some(2), "{stderr}");
+    assert!(
+        stderr.contains("`studies[1]` = no_such_study") && !stderr.contains("completed"),
+        "{stderr}"
+    );
+    assert!(!dir.join("recordings").exists(), "nothing ran");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -89,6 +89,32 @@ fn every_module_names_the_full_path() {
             "solver.dt_s",
             "0.05",
         ),
+        // values past any charge, sea or water: a typo, not a run (1e200 as the added-mass
+        // coefficient ran to the end; 1e7 m deep was refused by `bubble.initial_radius_m`)
+        (
+            "mass_kg = 100.0",
+            "mass_kg = 1.0e12",
+            "bubble.mass_kg",
+            "1000000000000",
+        ),
+        (
+            "depth_m = 75.0",
+            "depth_m = 1.0e7",
+            "bubble.depth_m",
+            "10000000",
+        ),
+        (
+            "density_kg_m3 = 1025.0",
+            "density_kg_m3 = 1.0e9",
+            "hydro.density_kg_m3",
+            "1000000000",
+        ),
+        (
+            "density_kg_m3 = 1025.0",
+            "density_kg_m3 = 1025.0\nadded_mass = { model = \"constant\", coefficient = 1.0e200 }",
+            "hydro.added_mass.coefficient",
+            "1e200",
+        ),
         // a charge 1 m below the axis of a 7 m hull is inside it
         (
             "depth_m = 75.0",
@@ -180,4 +206,37 @@ fn a_study_case_names_where_the_field_was_written() {
         e.invalid_field().map(|f| f.path.as_str()),
         Some("base.solver.dt_s")
     );
+}
+
+/// A typo or a wrong type in `[base]` or a case's `set` is found when the case's merged config
+/// is parsed; the message used to quote a line and column of that merged document (`line 23
+/// | [solvr]`), which is not the user's file. It names the key's path where it was written.
+#[test]
+fn a_study_parse_error_names_the_path_where_it_was_written_not_a_merged_line() {
+    for (from, to, path) in [
+        ("[base.solver]", "[base.solvr]", "`base.solvr`"),
+        ("dt_s = 1.0e-3", "dts = 1.0e-3", "`base.solver.dts`"),
+        ("dt_s = 1.0e-3", "dt_s = \"fast\"", "`base.solver.dt_s`"),
+        (
+            "set = { solver = { dt_s = 2.0e-3 } }",
+            "set = { solver = { dt_s = 2.0e-3, gama = 0.5 } }",
+            "`case[1].set.solver.gama`",
+        ),
+        ("zeta = -0.1 }", "zetta = 0.1 }", "`case[2].set.damping[0]`"),
+        (
+            "set = { damping = [{ kind = \"modal\", zeta = -0.1 }] }",
+            "set = { damping = \"modal\" }",
+            "`case[2].set.damping`",
+        ),
+    ] {
+        assert!(STUDY.contains(from), "{from}");
+        let text = STUDY.replacen(from, to, 1);
+        let e = StudyFile::from_toml(&text, "paths.toml")
+            .expect("the study file parses")
+            .cases()
+            .expect_err(to)
+            .to_string();
+        assert!(e.contains(path), "{to}: {path} not named: {e}");
+        assert!(!e.contains("line "), "{to}: a merged line is quoted: {e}");
+    }
 }

@@ -65,6 +65,10 @@ pub struct StudyFile {
     /// The cases (none: the base alone, as case `base`).
     #[serde(default)]
     pub case: Vec<CaseSpec>,
+    /// The file was a plain run config (run as this one-case study): its fields are named
+    /// as written there (`bubble.mass_kg`), not as a study's `base.…`.
+    #[serde(skip)]
+    pub plain_config: bool,
 }
 
 /// One resolved case.
@@ -80,12 +84,18 @@ pub struct Case {
     pub index: usize,
     /// Its overrides (`[case.set]`), to tell where a refused field was written.
     pub set: Option<toml::Table>,
+    /// The case is a plain run config ([`StudyFile::plain_config`]): a refused field keeps
+    /// its own path.
+    pub plain_config: bool,
 }
 
 impl Case {
     /// `field` (a path in this case's merged config) placed where it was written:
     /// `case[i].set.…` or `base.…`.
     pub fn locate(&self, field: InvalidField) -> InvalidField {
+        if self.plain_config {
+            return field;
+        }
         let origin = field_origin(self.index, self.set.as_ref(), &field.path);
         field.within(origin)
     }
@@ -157,6 +167,18 @@ impl StudyFile {
             message: e.to_string(),
         })?;
         check_folder_name("study.name", &file.study.name)?;
+        if let Some(t) = file.study.identification_start_s {
+            crate::error::require_non_negative("study.identification_start_s", t)?;
+        }
+        for (i, &x) in file.study.velocity_stations_m.iter().flatten().enumerate() {
+            crate::error::require_in_range(
+                &format!("study.velocity_stations_m[{i}]"),
+                x,
+                -1e4,
+                1e4,
+                "m",
+            )?;
+        }
         Ok(file)
     }
 
@@ -207,13 +229,30 @@ impl StudyFile {
                     source_name: format!("case `{}`", spec.name),
                     message: e.to_string(),
                 })?;
-                let config = RunConfig::from_toml(&text, &format!("case `{}`", spec.name))?;
+                // the merged text is ours, not the user's: a parse error is told by the
+                // field's path where it was written (`base.solver`, `case[1].set.damping`),
+                // not by a line of the merged document
+                let config: RunConfig = toml::from_str(&text).map_err(|e| {
+                    let at = e
+                        .span()
+                        .and_then(|span| key_path_at(&text, span.start))
+                        .map(|path| {
+                            let origin = field_origin(i, spec.set.as_ref(), &path);
+                            format!("`{}`: ", crate::error::join_path(&origin, &path))
+                        })
+                        .unwrap_or_default();
+                    ConfigError::Parse {
+                        source_name: format!("case `{}`", spec.name),
+                        message: format!("{at}{}", e.message().trim_end()),
+                    }
+                })?;
                 let case = Case {
                     name: spec.name.clone(),
                     description: spec.description.clone(),
                     config,
                     index: i,
                     set: spec.set.clone(),
+                    plain_config: self.plain_config,
                 };
                 case.config
                     .validate()
@@ -235,11 +274,69 @@ pub fn field_origin(case_index: usize, set: Option<&toml::Table>, path: &str) ->
     }
 }
 
+/// The dotted path (`hydro.drag`, `damping[1]`, `solver.dt_s`) of what stands at byte
+/// `offset` of a TOML document written by `toml::to_string` (one `key = value` per line, a
+/// `[table]` or `[[array]]` header before its keys): the header above it, and the key of the
+/// line when it is a `key = value` line.
+pub(crate) fn key_path_at(text: &str, offset: usize) -> Option<String> {
+    let offset = offset.min(text.len());
+    let line_start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let line_end = text[offset..].find('\n').map_or(text.len(), |i| offset + i);
+    let line = text[line_start..line_end].trim();
+    // the table the line belongs to, with the index of an array of tables
+    let header = |h: &str| -> Option<String> {
+        if let Some(name) = h.strip_prefix("[[").and_then(|r| r.strip_suffix("]]")) {
+            let name = name.trim();
+            let before = text[..line_start.min(text.len())]
+                .lines()
+                .filter(|l| {
+                    l.trim()
+                        .strip_prefix("[[")
+                        .and_then(|r| r.strip_suffix("]]"))
+                        .map(str::trim)
+                        == Some(name)
+                })
+                .count();
+            Some(format!("{name}[{before}]"))
+        } else {
+            h.strip_prefix('[')
+                .and_then(|r| r.strip_suffix(']'))
+                .map(|n| n.trim().to_string())
+        }
+    };
+    if line.starts_with('[') {
+        return header(line);
+    }
+    let key = line.split('=').next()?.trim().trim_matches('"');
+    if key.is_empty() {
+        return None;
+    }
+    let table = text[..line_start]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .and_then(|h| {
+            // the index of the array entry this key is in: the headers up to and with it
+            let start = text[..line_start].rfind(h).unwrap_or(0);
+            key_path_at(text, start)
+        });
+    Some(match table {
+        Some(t) => format!("{t}.{key}"),
+        None => key.to_string(),
+    })
+}
+
 /// Whether `table` gives the value at `path` (`damping[0].zeta`): every key on the way is
 /// present, until a non-table value (which replaced the base's wholesale) or the end.
 fn path_in_table(table: &toml::Table, path: &str) -> bool {
     let mut current = table;
     for segment in path.split('.') {
+        // a refusal of several fields together (`bubble.(x_m, y_m, depth_m)`): given here if
+        // any of them is
+        if let Some(group) = segment.strip_prefix('(').and_then(|g| g.strip_suffix(')')) {
+            return group.split(',').any(|k| current.contains_key(k.trim()));
+        }
         let key = segment.split('[').next().unwrap_or(segment);
         match current.get(key) {
             None => return false,

@@ -103,9 +103,23 @@ impl RunArgs {
             layout: self.layout.clone(),
             ..RecordingSettings::default()
         };
+        // a refused setting is bad input (exit status 2) named by its option
         settings
             .validate()
-            .map_err(|e| anyhow::anyhow!("recording settings: {e}"))?;
+            .and_then(|()| settings.check_viewer())
+            .map_err(|e| match e {
+                crate::recording::RecordingError::InvalidSetting(f) => {
+                    let option = match f.path.as_str() {
+                        "recording.layout" => "--layout".to_string(),
+                        "recording.connect" => "--connect".to_string(),
+                        "recording.every" => "--every".to_string(),
+                        "recording.trace" => "--trace-steps".to_string(),
+                        other => other.to_string(),
+                    };
+                    anyhow::Error::new(f.at(option))
+                }
+                other => anyhow::Error::new(other).context("recording settings"),
+            })?;
         Ok(Some(settings))
     }
 }
@@ -179,7 +193,10 @@ pub fn run_config_study(text: &str, source_name: &str) -> anyhow::Result<StudyFi
     config.validate()?;
     // the hull's sections, checked here so that a refused field is named as written in this
     // file (`hull.uniform.…`), not as a study's `base.…`; the study checks every case again
-    config.hull.build()?;
+    let hull = config.hull.build()?;
+    // what the study checks of each case before its run folder exists, here too: a refusal
+    // names the field of this file, and nothing is created for it
+    crate::scenario::Scenario::check_against_hull(&config, &hull)?;
     // the config's name names the study folder: checked before any folder exists
     super::config::check_folder_name("name", &config.name)?;
     let mut base: toml::Table = text
@@ -199,6 +216,7 @@ pub fn run_config_study(text: &str, source_name: &str) -> anyhow::Result<StudyFi
             description: format!("{source_name} as given"),
             set: None,
         }],
+        plain_config: true,
     })
 }
 

@@ -4,6 +4,7 @@
 
 use super::config::{Case, StudyFile, StudyHeader};
 use super::probe::{Histories, StudyProbe};
+pub use super::refusal::{all_refused, CaseError};
 use crate::damping::ModeRef;
 use crate::force::EnergyRole;
 use crate::identification::{identify_damping, DecaySettings};
@@ -559,47 +560,6 @@ pub fn run_case(
     })
 }
 
-/// A case that did not start (its setup was refused or failed), in words, and whether the
-/// reason was bad input (exit status 2) rather than a failure of the run (exit status 1).
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-#[serde(into = "String")]
-pub struct CaseError {
-    /// The reason with its causes, on one line.
-    pub message: String,
-    /// The reason is bad input: a refused field or a config that does not parse.
-    pub bad_input: bool,
-}
-
-impl CaseError {
-    /// The error of `error`, classified as [`crate::exit::status_of`] classifies it.
-    pub fn of(error: &anyhow::Error) -> Self {
-        CaseError {
-            message: format!("{error:#}"),
-            bad_input: crate::exit::status_of(error) == crate::exit::BAD_INPUT,
-        }
-    }
-
-    /// The same error with `context` in front of its message.
-    pub fn within(self, context: &str) -> Self {
-        CaseError {
-            message: format!("{context}: {}", self.message),
-            ..self
-        }
-    }
-}
-
-impl std::fmt::Display for CaseError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.message)
-    }
-}
-
-impl From<CaseError> for String {
-    fn from(e: CaseError) -> String {
-        e.message
-    }
-}
-
 /// Runs every case of `file`, `options.jobs` at a time. Returns the outcomes in case order
 /// (failed setups as errors).
 pub fn run_study(
@@ -636,14 +596,13 @@ pub fn run_study(
         anyhow::bail!("the study `{}` has no case", file.study.name);
     }
     // bad input in any case is refused before the run folder exists (nothing is left behind)
-    for case in &cases {
-        Scenario::precheck(&case.config, options.size_limit)
-            .map_err(|e: SetupError| case.locate_setup_error(e))
-            .map_err(|e: SetupError| {
-                anyhow::Error::new(e).context(format!("case `{}`", case.name))
-            })?;
-    }
+    super::refusal::check_cases(&cases, options)?;
     let study = file.study.name.clone();
+    // the folders this run creates, removed again if every case is refused at set-up
+    let created: Vec<PathBuf> = [options.root.clone(), options.root.join(&study)]
+        .into_iter()
+        .filter(|p| !p.exists())
+        .collect();
     let run_id = if options.recording.is_some() {
         // names were checked when the file was read and the cases resolved (above); this
         // creates the run folder exclusively, so concurrent runs never share one
@@ -713,7 +672,16 @@ pub fn run_study(
                     })
                 })
         })
-        .collect();
+        .collect::<Vec<_>>();
+    if options.recording.is_some() && all_refused(&outcomes) {
+        // bad input that only the full set-up finds (a mode named by a device or a damping
+        // anchor, an internal device's field): nothing ran, so nothing is left behind — the
+        // run folder holds nothing yet (a case folder is created once its set-up passed)
+        let _ = std::fs::remove_dir(options.root.join(&study).join(&run_id));
+        for dir in created.iter().rev() {
+            let _ = std::fs::remove_dir(dir);
+        }
+    }
     Ok((run_id, outcomes))
 }
 
