@@ -444,12 +444,7 @@ fn dispatch(cli: Cli) -> Result<()> {
         Some(Command::Replay { mcap, rrd }) => {
             whipsim::recording::check_output_file("--rrd", &rrd, &[&mcap])?;
             let stats = whipsim::recording::replay::replay(&mcap, &rrd)?;
-            println!(
-                "wrote {} ({} messages, {} steps)",
-                rrd.display(),
-                stats.messages,
-                stats.steps
-            );
+            println!("wrote {} ({stats})", rrd.display());
             Ok(())
         }
         Some(Command::Export {

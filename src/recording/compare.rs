@@ -167,11 +167,12 @@ struct StepReader {
 impl StepReader {
     fn new(
         path: &Path,
+        label: Option<&str>,
         recorded: RecordedPlan,
         targets: Vec<Vec<(usize, usize)>>,
     ) -> Result<Self, RecordingError> {
         Ok(Self {
-            stream: MessageFile::open(path)?,
+            stream: MessageFile::open_showing(path, label)?,
             recorded,
             targets,
             keys: 0,
@@ -234,8 +235,9 @@ pub fn compare(a: &Path, b: &Path, rrd: Option<&Path>) -> Result<Comparison, Rec
     let mut keys = Keys::default();
     let (targets_a, targets_b) = (keys.targets(&plan_a), keys.targets(&plan_b));
     let key_count = keys.key_group.len();
-    let mut reader_a = StepReader::new(a, plan_a, targets_a)?;
-    let mut reader_b = StepReader::new(b, plan_b, targets_b)?;
+    // a's bytes show the comparison's progress (b is read in step with it)
+    let mut reader_a = StepReader::new(a, Some("compare"), plan_a, targets_a)?;
+    let mut reader_b = StepReader::new(b, None, plan_b, targets_b)?;
     reader_a.keys = key_count;
     reader_b.keys = key_count;
     let mut accumulators: Vec<Accumulator> = (0..keys.groups.len())
@@ -297,6 +299,8 @@ pub fn compare(a: &Path, b: &Path, rrd: Option<&Path>) -> Result<Comparison, Rec
         next_b = reader_b.next_step()?;
         count_b += next_b.is_some() as usize;
     }
+    // the comparison's progress bar goes before the overlay's replays draw theirs
+    drop((reader_a, reader_b));
     let mut groups: BTreeMap<String, GroupDifference> = BTreeMap::new();
     for (g, acc) in accumulators.into_iter().enumerate() {
         let channels = (0..key_count)
@@ -358,7 +362,12 @@ pub fn compare(a: &Path, b: &Path, rrd: Option<&Path>) -> Result<Comparison, Rec
             .with_label_prefix(label)
             .with_series_colours(palette)
             .without_blueprint();
-            replay::replay_into(head, MessageFile::open(path)?, &mut sink)?;
+            let shown = format!("overlay {}", label.trim());
+            replay::replay_into(
+                head,
+                MessageFile::open_showing(path, Some(&shown))?,
+                &mut sink,
+            )?;
             sink.finish()?;
         }
         let modal: Vec<String> = comparison

@@ -298,7 +298,7 @@ pub fn export_in_batches(
         source,
     };
     let head = RecordingHead::from_file(&mcap).map_err(read_error)?;
-    let messages = MessageFile::open(&mcap).map_err(read_error)?;
+    let messages = MessageFile::open_showing(&mcap, Some("export")).map_err(read_error)?;
     let mut rows = RowReader::new(&head, messages).map_err(read_error)?;
     let rows_per_batch = rows_per_batch
         .unwrap_or_else(|| default_rows_per_batch(rows.columns().len()))

@@ -12,11 +12,12 @@
 //! the tests use.
 
 use super::RecordingError;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use mcap::records::Record;
 use mcap::sans_io::{LinearReadEvent, LinearReader, SummaryReadEvent, SummaryReader};
 use std::collections::BTreeMap;
 use std::fs::File;
-use std::io::{BufReader, Read, Seek, SeekFrom};
+use std::io::{BufReader, IsTerminal, Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 
 /// The read buffer of the message stream, bytes.
@@ -198,20 +199,73 @@ pub fn read_summary(path: &Path) -> Result<Option<mcap::Summary>, RecordingError
     Ok(reader.finish())
 }
 
+/// A file read through a progress bar: its bytes, on stderr when that is a terminal (a
+/// 10⁶-step archive takes tens of seconds to replay), never drawn otherwise.
+struct CountedFile {
+    file: File,
+    bar: ProgressBar,
+}
+
+impl Read for CountedFile {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.file.read(buf)?;
+        self.bar.inc(n as u64);
+        Ok(n)
+    }
+}
+
+fn progress_bar(file: &File, label: Option<&str>) -> ProgressBar {
+    let target = match label {
+        Some(_) if std::io::stderr().is_terminal() => ProgressDrawTarget::stderr_with_hz(10),
+        _ => ProgressDrawTarget::hidden(),
+    };
+    let length = file.metadata().map(|m| m.len()).unwrap_or(0);
+    let bar = ProgressBar::with_draw_target(Some(length), target);
+    if let Ok(style) = ProgressStyle::with_template(
+        "{msg} {bar:30} {binary_bytes}/{binary_total_bytes}  {binary_bytes_per_sec}  eta {eta}",
+    ) {
+        bar.set_style(style);
+    }
+    bar.set_message(label.unwrap_or("").to_string());
+    bar
+}
+
 /// The messages of a recording, in file order, read from the file a buffer at a time.
 pub struct MessageFile {
     path: PathBuf,
-    reader: mcap::io::MessageReader<BufReader<File>>,
+    bar: ProgressBar,
+    reader: mcap::io::MessageReader<BufReader<CountedFile>>,
 }
 
 impl MessageFile {
-    /// Opens `path` for streaming its messages.
+    /// Opens `path` for streaming its messages (no progress shown).
     pub fn open(path: &Path) -> Result<Self, RecordingError> {
+        Self::open_showing(path, None)
+    }
+
+    /// Opens `path` for streaming its messages; with `label`, the bytes read are shown on
+    /// stderr as a bar named so, when stderr is a terminal.
+    pub fn open_showing(path: &Path, label: Option<&str>) -> Result<Self, RecordingError> {
         let file = File::open(path).map_err(|e| io_error(path, e))?;
+        let bar = progress_bar(&file, label);
+        let counted = CountedFile {
+            file,
+            bar: bar.clone(),
+        };
         Ok(Self {
             path: path.to_path_buf(),
-            reader: mcap::io::MessageReader::new(BufReader::with_capacity(READ_BUFFER_BYTES, file)),
+            bar,
+            reader: mcap::io::MessageReader::new(BufReader::with_capacity(
+                READ_BUFFER_BYTES,
+                counted,
+            )),
         })
+    }
+}
+
+impl Drop for MessageFile {
+    fn drop(&mut self) {
+        self.bar.finish_and_clear();
     }
 }
 

@@ -180,6 +180,12 @@ pub struct ReplayStatistics {
     pub steps: u64,
 }
 
+impl std::fmt::Display for ReplayStatistics {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} steps from {} messages", self.steps, self.messages)
+    }
+}
+
 /// Replays an MCAP recording — its head and its messages in file order — into `sink`.
 pub(crate) fn replay_into(
     head: &RecordingHead,
@@ -263,7 +269,8 @@ pub fn replay(mcap_path: &Path, rrd_path: &Path) -> Result<ReplayStatistics, Rec
     let meta = RunMetadata::from_records(&head.metadata)?;
     let rec = open_rrd(rrd_path, &format!("{}/replay", meta.name), &meta.name)?;
     let mut sink = RerunSink::new(rec, "", super::settings::DEFAULT_BLOCK_STEPS, None);
-    let stats = replay_into(&head, MessageFile::open(mcap_path)?, &mut sink)?;
+    let messages = MessageFile::open_showing(mcap_path, Some("replay"))?;
+    let stats = replay_into(&head, messages, &mut sink)?;
     sink.finish()?;
     Ok(stats)
 }
