@@ -299,11 +299,35 @@ fn wait_for_size(child: &mut std::process::Child, path: &Path, bytes: u64) {
 }
 
 /// Messages the `mcap` crate's lenient stream reader (no end magic required) reads from a
-/// damaged file before it stops: what any reader could get without recovery.
+/// damaged file before it stops: what any reader could get without recovery. It also reads the
+/// beginning of a last chunk cut off by the kill (its zstd frame decompresses as far as it
+/// goes, and nothing checks the chunk's CRC), which recovery does not keep.
 fn lenient_message_count(path: &Path) -> u64 {
+    lenient_count_of(&std::fs::read(path).unwrap())
+}
+
+/// The lenient count of the file's whole top-level records only: every record whose stated
+/// length fits in the file (found by walking the opcode and length fields from the magic, not
+/// by the reader under test), so a cut-off last chunk counts for nothing. What recovery keeps.
+fn whole_chunks_message_count(path: &Path) -> u64 {
     let bytes = std::fs::read(path).unwrap();
+    let mut end = 8; // the magic
+    while let Some(header) = bytes.get(end..end + 9) {
+        let length = u64::from_le_bytes(header[1..9].try_into().unwrap());
+        let Some(next) = (end as u64 + 9).checked_add(length) else {
+            break;
+        };
+        if next > bytes.len() as u64 {
+            break;
+        }
+        end = next as usize;
+    }
+    lenient_count_of(&bytes[..end])
+}
+
+fn lenient_count_of(bytes: &[u8]) -> u64 {
     let options = mcap::read::Options::IgnoreEndMagic.into();
-    let Ok(stream) = mcap::MessageStream::new_with_options(&bytes, options) else {
+    let Ok(stream) = mcap::MessageStream::new_with_options(bytes, options) else {
         return 0;
     };
     stream.take_while(|m| m.is_ok()).count() as u64
@@ -347,6 +371,11 @@ fn after_kill_9_recover_makes_both_files_whole_up_to_the_last_chunk() {
         "a killed writer leaves no summary (else this test proves nothing)"
     );
     let lenient = lenient_message_count(&mcap_path);
+    let whole = whole_chunks_message_count(&mcap_path);
+    assert!(
+        whole > 0 && whole <= lenient,
+        "{whole} in whole chunks, {lenient} lenient"
+    );
     let (rrd_messages_before, rrd_footer_before) = read_rrd(&rrd_path);
     assert!(!rrd_footer_before, "a killed writer leaves no .rrd footer");
     assert!(!case.join("summary.json").exists());
@@ -368,10 +397,13 @@ fn after_kill_9_recover_makes_both_files_whole_up_to_the_last_chunk() {
     let (topics, count) = read_mcap(&mcap_path);
     let end = run_end(&topics);
     assert_eq!(end["status"], "recovered");
-    // every message any reader could get from the damaged file is kept (+ the end record)
-    assert!(
-        count > lenient,
-        "{count} messages after, {lenient} readable before"
+    // every message of every whole chunk is kept (+ the end record); the lenient reader may
+    // have read more from a cut-off last chunk (unchecked: its CRC is not on disk), never
+    // fewer than what is kept
+    assert_eq!(
+        count,
+        whole + 1,
+        "{count} messages after, {whole} in whole chunks before ({lenient} lenient)"
     );
     // the steps are there without a gap, from step 0 to the last one recovered
     let energy: Vec<u32> = topics[schema::ENERGY_TOPIC].iter().map(|m| m.0).collect();
