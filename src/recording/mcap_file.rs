@@ -139,8 +139,6 @@ pub struct McapFile<W: Write> {
     metadata_indexes: Vec<u8>,
     metadata_count: u32,
     finished: bool,
-    /// Called once, before the first chunk is written (see [`Self::before_first_chunk`]).
-    before_first_chunk: Option<Box<dyn FnOnce() + Send>>,
 }
 
 impl<W: Write> McapFile<W> {
@@ -184,7 +182,6 @@ impl<W: Write> McapFile<W> {
             metadata_indexes: Vec::new(),
             metadata_count: 0,
             finished: false,
-            before_first_chunk: None,
         };
         let mut b = Vec::with_capacity(64 + profile.len() + library.len());
         b.extend_from_slice(MAGIC);
@@ -305,18 +302,9 @@ impl<W: Write> McapFile<W> {
     }
 
     /// Compresses and writes the open chunk and its message indexes.
-    /// `hook` is called once, on the writing thread, before the first chunk goes to the file
-    /// (the recording waits there for the `.rrd`'s start, [`super::start_gate`]).
-    pub fn before_first_chunk(&mut self, hook: Box<dyn FnOnce() + Send>) {
-        self.before_first_chunk = Some(hook);
-    }
-
     fn finish_chunk(&mut self) -> io::Result<()> {
         if self.chunk.is_empty() {
             return Ok(());
-        }
-        if let Some(hook) = self.before_first_chunk.take() {
-            hook();
         }
         let (start, end) = self.chunk_times.unwrap_or((0, 0));
         let uncompressed_crc = crc32fast::hash(&self.chunk);
@@ -600,59 +588,6 @@ mod tests {
         f.write_metadata("last", &BTreeMap::new()).unwrap();
         f.finish().unwrap();
         f.into_inner()
-    }
-
-    /// A writer whose bytes the test can read while the file is written.
-    #[derive(Clone, Default)]
-    struct Shared(std::sync::Arc<std::sync::Mutex<Vec<u8>>>);
-
-    impl Write for Shared {
-        fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
-            self.0.lock().unwrap().extend_from_slice(buf);
-            Ok(buf.len())
-        }
-        fn flush(&mut self) -> io::Result<()> {
-            Ok(())
-        }
-    }
-
-    #[test]
-    fn the_first_chunk_is_written_after_its_hook_and_only_then() {
-        let out = Shared::default();
-        let mut f = McapFile::new(out.clone(), "ros2", "test", -5, 1000).unwrap();
-        f.write_metadata("first", &BTreeMap::new()).unwrap();
-        let schema = f
-            .add_schema("pkg/msg/A", "ros2msg", b"float64 x\n")
-            .unwrap();
-        let a = f
-            .add_channel(schema, "/a", "cdr", &BTreeMap::new())
-            .unwrap();
-        let before_chunks = out.0.lock().unwrap().len();
-        let seen = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
-        let (hook_out, hook_seen) = (out.clone(), seen.clone());
-        f.before_first_chunk(Box::new(move || {
-            hook_seen
-                .lock()
-                .unwrap()
-                .push(hook_out.0.lock().unwrap().len());
-        }));
-        for step in 0..200u32 {
-            f.write_message(a, step, u64::from(step), |buf| {
-                buf.extend_from_slice(&[0, 1, 0, 0]);
-                buf.extend_from_slice(&f64::from(step).to_le_bytes());
-            })
-            .unwrap();
-        }
-        f.finish().unwrap();
-        // called once, when nothing but the records before the messages was in the file
-        assert_eq!(*seen.lock().unwrap(), vec![before_chunks]);
-        let bytes = out.0.lock().unwrap().clone();
-        let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
-        assert!(
-            summary.chunk_indexes.len() > 3,
-            "several chunks, one hook call"
-        );
-        assert!(summary.chunk_indexes[0].chunk_start_offset >= before_chunks as u64);
     }
 
     #[test]

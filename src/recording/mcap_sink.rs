@@ -13,7 +13,6 @@ use super::message::Layout;
 use super::plan::{Channel, ChannelPlan};
 use super::settings::RecordingSettings;
 use super::sink::{Emphasis, EndRecord, RunDescription, Sink, TimeIndex};
-use super::start_gate::{StartGate, START_GATE_TIMEOUT};
 use super::{schema, RecordingError};
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -268,17 +267,6 @@ impl McapSink {
     /// The file's statistics once finished.
     pub fn statistics(&self) -> Option<&McapStatistics> {
         self.statistics.as_ref()
-    }
-
-    /// The writer waits at `gate` (at most [`START_GATE_TIMEOUT`]) before it writes its first
-    /// chunk: the `.rrd`'s start goes to the disk first ([`super::start_gate`]).
-    pub(super) fn after_rrd_start(mut self, gate: StartGate) -> Self {
-        if let Some(writer) = self.setup.as_mut() {
-            writer.before_first_chunk(Box::new(move || {
-                gate.wait(START_GATE_TIMEOUT);
-            }));
-        }
-        self
     }
 
     fn start_worker(&mut self, specs: Vec<ChannelSpec>) -> Result<(), RecordingError> {

@@ -58,7 +58,6 @@ pub mod schema;
 mod series;
 mod settings;
 mod sink;
-mod start_gate;
 mod writer_thread;
 
 pub use blueprint::{default_layout, newton_layout, send_default_layout, LayoutContent};

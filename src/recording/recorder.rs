@@ -13,7 +13,6 @@ use super::run_dir::RunDirectory;
 use super::sampler::{IterationRecord, Sampler};
 use super::settings::RecordingSettings;
 use super::sink::{Emphasis, EndRecord, Sink, TimeIndex};
-use super::start_gate::StartGate;
 use super::writer_thread::ThreadedSink;
 use super::RecordingError;
 use crate::solver::{IterationEvent, Observer, ObserverError, RunEnd, RunStart, StepEvent};
@@ -146,9 +145,6 @@ impl Recorder {
             keep_freed_memory();
         }
         let mut sinks = Sinks::default();
-        // the Rerun sink starts on its own thread; the MCAP writer's first chunk waits for
-        // that start to be on disk (src/recording/start_gate.rs)
-        let rrd_started = StartGate::default();
         if let Some(path) = rrd {
             let id = format!("{}/{}", context.study, context.run_id);
             let (rec, file) =
@@ -157,18 +153,14 @@ impl Recorder {
                 .with_file(file);
             // the Rerun sink's work (columns, Arrow arrays, the 3-D scene) runs on its own
             // thread: the solver's thread only copies the values
-            sinks.rerun = Some(
-                ThreadedSink::new("whipsim-rerun", Box::new(sink), settings.clone())
-                    .starting_on_thread(rrd_started.clone()),
-            );
+            sinks.rerun = Some(ThreadedSink::new(
+                "whipsim-rerun",
+                Box::new(sink),
+                settings.clone(),
+            ));
         }
         if let Some(path) = mcap {
-            let mcap = McapSink::create(path, settings.clone())?;
-            sinks.mcap = Some(if rrd.is_some() {
-                mcap.after_rrd_start(rrd_started)
-            } else {
-                mcap
-            });
+            sinks.mcap = Some(McapSink::create(path, settings.clone())?);
         }
         Ok(Self {
             settings,

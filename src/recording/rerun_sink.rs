@@ -506,10 +506,9 @@ impl Sink for RerunSink {
             self.layout = Some(content);
         }
         // the recording's start (store info, layout, static scene, texts) on disk before the
-        // MCAP file's first chunk (which waits for it, src/recording/start_gate.rs): a run that
-        // dies early (a full disk, `kill -9`) still leaves an `.rrd` that `whipsim recover` can
-        // rebuild, whichever writer hit the error first. A write error here is kept by the
-        // file and stops the run at its first check, as any other
+        // first step: a run that dies early (a full disk, `kill -9`) still leaves an `.rrd`
+        // that `whipsim recover` can rebuild, whichever writer hit the error first. A write
+        // error here is kept by the file and stops the run at its first check, as any other
         if self.file.is_some() && !self.live {
             let _ = self.rec.flush_with_timeout(FILE_FLUSH_TIMEOUT);
         }

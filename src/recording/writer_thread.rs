@@ -4,10 +4,6 @@
 //! is bounded ([`QUEUE_BATCHES`] batches of about [`BATCH_VALUES`] values): when the writer
 //! falls behind, the recorder waits (back-pressure), so memory stays bounded.
 //!
-//! The Rerun sink is also *started* on its writer thread ([`ThreadedSink::starting_on_thread`]):
-//! its layout, static scene and first flush took 20–26 ms of the solver's thread before the
-//! first step (hand-offs between Rerun's threads, mostly waiting).
-//!
 //! A failure on the writer thread (a write error naming the file and the OS error) is kept and
 //! returned by the next call on the recorder's side — at the latest one batch later — so the
 //! run stops at once; the wrapped sink is still finished (whatever it wrote stays readable).
@@ -15,7 +11,6 @@
 use super::plan::{Channel, ChannelPlan};
 use super::settings::RecordingSettings;
 use super::sink::{Emphasis, EndRecord, RunDescription, Sink, TimeIndex};
-use super::start_gate::{OpenOnDrop, StartGate};
 use super::RecordingError;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
@@ -28,8 +23,6 @@ pub const BATCH_VALUES: usize = 1 << 16;
 pub const QUEUE_BATCHES: usize = 4;
 
 enum Op {
-    /// The wrapped sink's start, on the writer thread (see [`ThreadedSink::starting_on_thread`]).
-    Start(Box<(ChannelPlan, RunDescription)>),
     Write {
         channel: usize,
         index: TimeIndex,
@@ -93,8 +86,6 @@ pub struct ThreadedSink {
     failure: Arc<Failure>,
     worker: Option<JoinHandle<Result<(), RecordingError>>>,
     finished: bool,
-    /// Start the wrapped sink on the writer thread and open this gate when it has started.
-    start_gate: Option<StartGate>,
 }
 
 impl ThreadedSink {
@@ -111,27 +102,16 @@ impl ThreadedSink {
             failure: Arc::new(Failure::default()),
             worker: None,
             finished: false,
-            start_gate: None,
         }
-    }
-
-    /// The wrapped sink is started on the writer thread, not on the caller's (the run does not
-    /// wait for it), and `gate` opened once it has (or has failed: its error then stops the
-    /// run at the next batch, as a write error does).
-    pub fn starting_on_thread(mut self, gate: StartGate) -> Self {
-        self.start_gate = Some(gate);
-        self
     }
 
     fn spawn(&mut self, mut inner: Inner) -> Result<(), RecordingError> {
         let (sender, receiver) = sync_channel::<Batch>(QUEUE_BATCHES);
         let (spare_sender, spare_receiver) = sync_channel::<Batch>(QUEUE_BATCHES + 2);
         let failure = self.failure.clone();
-        let opener = self.start_gate.clone().map(OpenOnDrop);
         let handle = std::thread::Builder::new()
             .name(self.name.clone())
             .spawn(move || {
-                let mut opener = opener;
                 let mut first: Option<RecordingError> = None;
                 for mut batch in receiver {
                     if first.is_none() {
@@ -140,8 +120,6 @@ impl ThreadedSink {
                             first = Some(e);
                         }
                     }
-                    // the start is the first batch's first op: done (or failed) now
-                    opener.take();
                     batch.ops.clear();
                     batch.values.clear();
                     let _ = spare_sender.try_send(batch);
@@ -199,9 +177,6 @@ impl ThreadedSink {
             return Ok(());
         }
         self.finished = true;
-        // closed without a start on the thread (a run refused before it): open the gate, so
-        // the MCAP file never waits for a start that is not coming
-        let _opener = self.start_gate.clone().map(OpenOnDrop);
         if let Some(mut inner) = self.idle.take() {
             // never started: nothing was queued
             return inner.finish();
@@ -224,7 +199,6 @@ impl ThreadedSink {
 fn apply(inner: &mut dyn Sink, batch: &mut Batch) -> Result<(), RecordingError> {
     for op in batch.ops.drain(..) {
         match op {
-            Op::Start(start) => inner.start(&start.0, &start.1)?,
             Op::Write {
                 channel,
                 index,
@@ -247,16 +221,6 @@ impl Sink for ThreadedSink {
         let Some(mut inner) = self.idle.take() else {
             return Ok(());
         };
-        if let Some(gate) = self.start_gate.clone() {
-            if let Err(e) = self.spawn(inner) {
-                gate.open(); // no start is coming: the MCAP file must not wait for one
-                return Err(e);
-            }
-            self.batch
-                .ops
-                .push(Op::Start(Box::new((plan.clone(), run.clone()))));
-            return self.send_batch();
-        }
         if let Err(e) = inner.start(plan, run) {
             let _ = inner.finish();
             self.finished = true;
