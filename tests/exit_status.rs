@@ -480,7 +480,7 @@ fn a_figure_that_cannot_be_written_fails_the_study_and_leaves_no_truncated_file(
     );
     assert_eq!(status, Some(0), "{stderr}");
     let size = |p: &std::path::Path| std::fs::metadata(p).expect("written").len();
-    let run = |root: &str| dir.join(root).join("uniform_beam").join("unrecorded");
+    let run = |root: &str| dir.join(root).join("uniform_beam").join("run-0001");
     let summary = size(&run("free").join("summary.json"));
     let largest = std::fs::read_dir(run("free").join("figures"))
         .expect("figures")

@@ -209,8 +209,8 @@ fn run_ids_are_allocated_exclusively_by_concurrent_threads() {
     std::fs::remove_dir_all(&root).unwrap();
 }
 
-fn concurrent_copies(copies: usize) {
-    let dir = temp_dir(&format!("concurrent{copies}"));
+fn concurrent_copies(copies: usize, record: &str) {
+    let dir = temp_dir(&format!("concurrent{copies}{record}"));
     let cases = ["alpha", "beta"];
     let file = write_study(&dir, &study_text("race", 0.05, &cases));
     let out = dir.join("recordings");
@@ -224,6 +224,8 @@ fn concurrent_copies(copies: usize) {
                 .arg("--no-plots")
                 .arg("--jobs")
                 .arg("2")
+                .arg("--record")
+                .arg(record)
                 .stdout(Stdio::piped())
                 .stderr(Stdio::piped())
                 .spawn()
@@ -246,7 +248,11 @@ fn concurrent_copies(copies: usize) {
     assert_eq!(runs.len(), copies, "one run per copy: {runs:?}");
     for run in &runs {
         for case in cases {
-            assert_case_complete(&run.join(case));
+            if record == "none" {
+                assert!(!run.join(case).exists(), "nothing recorded at `none`");
+            } else {
+                assert_case_complete(&run.join(case));
+            }
         }
         let summary: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap())
@@ -267,12 +273,19 @@ fn concurrent_copies(copies: usize) {
 
 #[test]
 fn two_concurrent_copies_of_a_study_each_get_their_own_run() {
-    concurrent_copies(2);
+    concurrent_copies(2, "steps");
 }
 
 #[test]
 fn eight_concurrent_copies_of_a_study_each_get_their_own_run() {
-    concurrent_copies(8);
+    concurrent_copies(8, "steps");
+}
+
+/// Unrecorded runs too: each copy's summary in a run folder of its own (they once all wrote
+/// `unrecorded/summary.json`, the last one winning).
+#[test]
+fn four_concurrent_unrecorded_copies_each_keep_their_summary() {
+    concurrent_copies(4, "none");
 }
 
 /// Waits until `path` holds at least `bytes` bytes (or the child ends).

@@ -93,11 +93,8 @@ pub fn budget_run(
         }
     }
     let refs: Vec<&CaseOutcome> = all.iter().collect();
-    let run_id = if options.recording.is_some() {
-        crate::recording::RunDirectory::next_run_id(&options.root, &budget.name)?
-    } else {
-        "unrecorded".into()
-    };
+    // a run folder of its own, recorded or not (concurrent runs never share one)
+    let run_id = crate::recording::RunDirectory::next_run_id(&options.root, &budget.name)?;
     let dir = study_dir(&options, &budget.name, &run_id);
     let summary = serde_json::json!({
         "study": budget.name,

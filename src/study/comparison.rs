@@ -101,11 +101,8 @@ pub fn comparison_run(
         size_limit: crate::preflight::SizeLimit::new(args.run.allow_large),
         ..RunOptions::default()
     };
-    let run_id = if options.recording.is_some() {
-        RunDirectory::next_run_id(&options.root, &spec.name)?
-    } else {
-        "unrecorded".into()
-    };
+    // a run folder of its own, recorded or not (concurrent runs never share one)
+    let run_id = RunDirectory::next_run_id(&options.root, &spec.name)?;
     let stop = Arc::new(AtomicBool::new(false));
     crate::recording::install_interrupt_handler(stop.clone()).ok();
     eprintln!("{}: {}", spec.name, spec.description);

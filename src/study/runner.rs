@@ -603,18 +603,15 @@ pub fn run_study(
         .into_iter()
         .filter(|p| !p.exists())
         .collect();
-    let run_id = if options.recording.is_some() {
-        // names were checked when the file was read and the cases resolved (above); this
-        // creates the run folder exclusively, so concurrent runs never share one
-        RunDirectory::next_run_id(&options.root, &study).map_err(|e| {
-            anyhow::Error::new(e).context(format!(
-                "cannot create the run folder under {}",
-                options.root.display()
-            ))
-        })?
-    } else {
-        "unrecorded".to_string()
-    };
+    // names were checked when the file was read and the cases resolved (above); this creates
+    // the run folder exclusively, so concurrent runs never share one — unrecorded runs too
+    // (`--record none`: their summary and figures; two copies once shared `unrecorded/`)
+    let run_id = RunDirectory::next_run_id(&options.root, &study).map_err(|e| {
+        anyhow::Error::new(e).context(format!(
+            "cannot create the run folder under {}",
+            options.root.display()
+        ))
+    })?;
     let jobs = options.jobs.clamp(1, cases.len());
     let mut case_options = options.clone();
     case_options.progress = options.progress && jobs == 1;
@@ -673,7 +670,7 @@ pub fn run_study(
                 })
         })
         .collect::<Vec<_>>();
-    if options.recording.is_some() && all_refused(&outcomes) {
+    if all_refused(&outcomes) {
         // bad input that only the full set-up finds (a mode named by a device or a damping
         // anchor, an internal device's field): nothing ran, so nothing is left behind — the
         // run folder holds nothing yet (a case folder is created once its set-up passed)
@@ -685,13 +682,9 @@ pub fn run_study(
     Ok((run_id, outcomes))
 }
 
-/// The folder a study run writes its own summary and plots to.
+/// The folder a study run writes its own summary and plots to: its run folder, recorded or not.
 pub fn study_dir(options: &RunOptions, study: &str, run_id: &str) -> PathBuf {
-    if options.recording.is_some() {
-        options.root.join(study).join(run_id)
-    } else {
-        options.root.join(study).join("unrecorded")
-    }
+    options.root.join(study).join(run_id)
 }
 
 /// Writes `value` as pretty JSON to `path`, atomically (a temporary file renamed over it: never
