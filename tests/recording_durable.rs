@@ -663,6 +663,36 @@ fn a_full_disk_stops_the_run_naming_the_file_and_the_os_error() {
         std::fs::copy(case.join(f), copy.join(f)).unwrap();
     }
     let summary = std::fs::read_to_string(case.join("summary.json")).ok();
+    // recovery in place on the still-full disk cannot write its repaired copies: it says so,
+    // with the OS error and what to do, and leaves the files as they were, no temporary behind
+    let sizes = |dir: &Path| -> Vec<(String, u64)> {
+        let mut v: Vec<(String, u64)> = std::fs::read_dir(dir)
+            .unwrap()
+            .flatten()
+            .map(|e| {
+                (
+                    e.file_name().to_string_lossy().into_owned(),
+                    e.metadata().unwrap().len(),
+                )
+            })
+            .collect();
+        v.sort();
+        v
+    };
+    let before = sizes(&case);
+    let in_place = Command::new(WHIPSIM)
+        .arg("recover")
+        .arg(&case)
+        .output()
+        .unwrap();
+    let said = String::from_utf8_lossy(&in_place.stdout).into_owned()
+        + &String::from_utf8_lossy(&in_place.stderr);
+    assert!(!in_place.status.success(), "{said}");
+    assert!(
+        said.contains("No space left on device (os error 28)") && said.contains("free about"),
+        "{said}"
+    );
+    assert_eq!(sizes(&case), before, "left as it was: {said}");
     let unmounted = Command::new("umount").arg(&disk).status().unwrap();
     assert!(unmounted.success());
     assert!(!output.status.success());

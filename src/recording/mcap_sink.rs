@@ -219,7 +219,7 @@ pub struct McapSink {
 
 /// An error and its sources, `outer: inner: …` (the MCAP crate's I/O error hides the OS error
 /// in its source).
-fn error_chain(e: &dyn std::error::Error) -> String {
+pub(super) fn error_chain(e: &dyn std::error::Error) -> String {
     let mut text = e.to_string();
     let mut source = e.source();
     while let Some(s) = source {

@@ -82,6 +82,26 @@ fn mcap_error(path: &Path, e: impl std::fmt::Display) -> RecordingError {
     RecordingError::Mcap(format!("{}: {e}", path.display()))
 }
 
+/// A write error of the repaired copy, with the OS error the `mcap` crate keeps among its
+/// error's sources ("I/O error from writing, or reading a compression stream" said nothing).
+fn write_error(temporary: &Path, e: &mcap::McapError) -> RecordingError {
+    mcap_error(temporary, super::mcap_sink::error_chain(e))
+}
+
+/// `reason`, and what to do when it is a full disk: the repaired copy is written beside the
+/// file before it replaces it, so recovery needs room for it on the same disk.
+fn with_space_hint(reason: String) -> String {
+    if reason.contains("os error 28") {
+        format!(
+            "{reason} — the disk is full: recovery writes the repaired copy beside the file \
+             before replacing it, so free about the file's size on that disk and run recover \
+             again (the file was left as it was)"
+        )
+    } else {
+        reason
+    }
+}
+
 /// Recovers `path`: a `.mcap` or `.rrd` file, or a folder (a run or a case folder, or a whole
 /// study), in which every `.mcap` and `.rrd` file is recovered. Returns what was done, file by
 /// file.
@@ -110,7 +130,7 @@ pub fn recover(path: &Path) -> Result<Vec<RecoveredFile>, RecordingError> {
             recover_file(file).unwrap_or_else(|e| RecoveredFile {
                 path: file.clone(),
                 action: RecoveryAction::Unrecoverable {
-                    reason: e.to_string(),
+                    reason: with_space_hint(e.to_string()),
                 },
                 messages: 0,
                 bytes_before: file_size(file),
@@ -320,7 +340,7 @@ fn salvage_mcap(
                 )
             })
             .create(BufWriter::with_capacity(1 << 20, f))
-            .map_err(|e| mcap_error(temporary, e))?;
+            .map_err(|e| write_error(temporary, &e))?;
         *writer = Some(w);
         Ok(())
     };
@@ -342,7 +362,7 @@ fn salvage_mcap(
         run_end_channel: None,
     };
     let mut energy_channel: Option<u16> = None;
-    let out = |e: mcap::McapError| mcap_error(temporary, e);
+    let out = |e: mcap::McapError| write_error(temporary, &e);
     loop {
         let event = match reader.next_event() {
             None => break,
@@ -480,7 +500,7 @@ fn write_recovery_end<W: std::io::Write + std::io::Seek>(
          step {steps}, t = {time_s:.6} s; the reading stopped at {}",
         salvage.messages, salvage.stopped
     );
-    let out = |e: mcap::McapError| mcap_error(temporary, e);
+    let out = |e: mcap::McapError| write_error(temporary, &e);
     // the recorder declares `/run/end` with its first (= last) message: a killed run has none
     let run_end_channel = match salvage.run_end_channel {
         Some(channel) => channel,
