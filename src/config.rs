@@ -171,6 +171,32 @@ impl SolverConfig {
         let n = &self.newton;
         require_non_negative("solver.newton.residual_tolerance", n.residual_tolerance)?;
         require_non_negative("solver.newton.increment_tolerance", n.increment_tolerance)?;
+        // both are relative: at 1 a residual as large as the forces, or an increment as large
+        // as the step's motion, passes the test, and every step "converges" at its predictor
+        for (path, value, of) in [
+            (
+                "solver.newton.residual_tolerance",
+                n.residual_tolerance,
+                "the residual over the force scale",
+            ),
+            (
+                "solver.newton.increment_tolerance",
+                n.increment_tolerance,
+                "the increment over the step's motion",
+            ),
+        ] {
+            if value >= 1.0 {
+                return Err(InvalidField::new(
+                    path,
+                    crate::error::number(value),
+                    format!(
+                        "must be below 1 ({of}, default 1e-9 / 1e-8): at {} an unconverged \
+                         step passes",
+                        crate::error::number(value)
+                    ),
+                ));
+            }
+        }
         require_positive("solver.newton.increment_floor_m", n.increment_floor_m)?;
         require_positive("solver.newton.slow_ratio", n.slow_ratio)?;
         require_positive(

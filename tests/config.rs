@@ -117,6 +117,24 @@ fn the_base_config_and_the_shipped_studies_build() {
     }
 }
 
+/// Newton tolerances are relative: one of 1 or more lets every step "converge" at its
+/// predictor, so it is refused, naming the field; just below 1 is accepted.
+#[test]
+fn newton_tolerances_of_one_or_more_are_refused() {
+    for key in ["residual_tolerance", "increment_tolerance"] {
+        let section = format!("\n[solver.newton]\n{key} = ");
+        for value in ["1.0", "1e300"] {
+            let text = format!("{BASE}{section}{value}\n");
+            assert_refused(&text, &[&format!("solver.newton.{key}"), "must be below 1"]);
+        }
+        assert_eq!(
+            outcome(&format!("{BASE}{section}0.5\n")),
+            None,
+            "{key} = 0.5"
+        );
+    }
+}
+
 /// Non-positive and non-finite lengths, masses and stiffnesses are refused, naming the field,
 /// the value and the reason.
 #[test]
