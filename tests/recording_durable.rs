@@ -637,12 +637,27 @@ fn a_write_error_stops_the_run_naming_the_file_and_the_os_error() {
 #[test]
 #[ignore = "needs root: mounts a 4 MiB tmpfs"]
 fn a_full_disk_stops_the_run_naming_the_file_and_the_os_error() {
-    let dir = temp_dir("full");
+    full_disk("4m");
+}
+
+/// A disk that fills before the MCAP writer's configured chunk (4 MiB of messages) could be
+/// written once: its first chunks are smaller (256 KiB, doubling), so whole steps are still
+/// on disk to recover (before, none: the first chunk never reached the disk).
+#[test]
+#[ignore = "needs root: mounts a 1 MiB tmpfs"]
+fn a_full_disk_smaller_than_one_mcap_chunk_still_leaves_whole_steps() {
+    full_disk("1m");
+}
+
+/// The run on a tmpfs of `size` until the disk is full, then recovery in place (refused) and
+/// of a copy (every whole step back).
+fn full_disk(size: &str) {
+    let dir = temp_dir(&format!("full-{size}"));
     let file = write_study(&dir, &study_text("full", 400.0, &["long"]));
     let disk = dir.join("disk");
     std::fs::create_dir_all(&disk).unwrap();
     let mounted = Command::new("mount")
-        .args(["-t", "tmpfs", "-o", "size=4m", "tmpfs"])
+        .args(["-t", "tmpfs", "-o", &format!("size={size}"), "tmpfs"])
         .arg(&disk)
         .status()
         .unwrap();

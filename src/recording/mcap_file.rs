@@ -110,6 +110,9 @@ impl<W: Write> Output<W> {
     }
 }
 
+/// The first chunk's uncompressed size, bytes (see [`McapFile::chunk_limit`]).
+const FIRST_CHUNK_BYTES: usize = 256 << 10;
+
 /// An MCAP file being written (see the module docs). Schema and channel ids start at 1.
 pub struct McapFile<W: Write> {
     out: Output<W>,
@@ -295,10 +298,22 @@ impl<W: Write> McapFile<W> {
             None => (log_time, log_time),
             Some((a, z)) => (a.min(log_time), z.max(log_time)),
         });
-        if self.chunk.len() >= self.chunk_bytes {
+        if self.chunk.len() >= self.chunk_limit() {
             self.finish_chunk()?;
         }
         Ok(())
+    }
+
+    /// Uncompressed size at which the open chunk is written: the first chunk at most
+    /// [`FIRST_CHUNK_BYTES`], each next one twice the last, up to `chunk_bytes`. A crash loses
+    /// the open chunk, so a run that dies early (a nearly full disk, `kill -9` in its first
+    /// seconds) still leaves whole chunks on disk; a long run makes four more chunks.
+    fn chunk_limit(&self) -> usize {
+        let doublings = self.chunk_count.min(usize::BITS - 1);
+        FIRST_CHUNK_BYTES
+            .checked_shl(doublings)
+            .unwrap_or(usize::MAX)
+            .min(self.chunk_bytes)
     }
 
     /// Compresses and writes the open chunk and its message indexes.
@@ -588,6 +603,46 @@ mod tests {
         f.write_metadata("last", &BTreeMap::new()).unwrap();
         f.finish().unwrap();
         f.into_inner()
+    }
+
+    /// Chunks start small and double up to the configured size, so a run that dies early
+    /// still leaves whole chunks on disk.
+    #[test]
+    fn chunks_grow_from_the_first_size_to_the_configured_one() {
+        let chunk_bytes = 1 << 20;
+        let mut f = McapFile::new(Vec::new(), "ros2", "test", -5, chunk_bytes).unwrap();
+        let schema = f
+            .add_schema("pkg/msg/A", "ros2msg", b"float64[512] x\n")
+            .unwrap();
+        let a = f
+            .add_channel(schema, "/a", "cdr", &BTreeMap::new())
+            .unwrap();
+        let payload = vec![7u8; 4100];
+        for step in 0..1200u32 {
+            f.write_message(a, step, u64::from(step), |buf| {
+                buf.extend_from_slice(&payload)
+            })
+            .unwrap();
+        }
+        f.finish().unwrap();
+        let bytes = f.into_inner();
+        let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+        let sizes: Vec<u64> = summary
+            .chunk_indexes
+            .iter()
+            .map(|c| c.uncompressed_size)
+            .collect();
+        // a message record is its payload plus 31 bytes: a chunk closes on the message that
+        // reaches its limit
+        let record = payload.len() as u64 + 31;
+        let limits = [256 << 10, 512 << 10, 1 << 20, 1 << 20];
+        for (k, (&size, &limit)) in sizes.iter().zip(&limits).enumerate() {
+            assert!(
+                size >= limit && size < limit + record + 200,
+                "chunk {k}: {size} bytes for a limit of {limit}: {sizes:?}"
+            );
+        }
+        assert!(sizes.len() > limits.len(), "{sizes:?}");
     }
 
     #[test]

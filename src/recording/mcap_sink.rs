@@ -36,7 +36,8 @@ const BATCH_VALUES: usize = 1 << 16;
 const ZSTD_LEVEL: i32 = -5;
 /// Uncompressed chunk size, bytes: 4 MiB (about 300 steps of the main job). Fewer chunks
 /// than 1 MiB hold a smaller chunk index in memory until the summary is written, for the same
-/// compression; a crash loses at most the last chunk.
+/// compression; a crash loses at most the last chunk. The first chunks are smaller (256 KiB,
+/// doubling: [`McapFile`]), so a run that dies early still leaves whole chunks.
 const CHUNK_BYTES: usize = 4 << 20;
 
 /// Simulation time, s → MCAP log time, ns (negative times clamp to 0).
