@@ -305,7 +305,7 @@ impl Scenario {
 }
 
 /// The hull as the bubble sees it: its axis depth, largest radius and length along x.
-fn hull_envelope(hull: &Hull, axis_depth_m: f64) -> crate::bubble::HullEnvelope {
+pub(crate) fn hull_envelope(hull: &Hull, axis_depth_m: f64) -> crate::bubble::HullEnvelope {
     let xs = hull.node_x();
     crate::bubble::HullEnvelope {
         axis_depth_m,

@@ -41,16 +41,10 @@ pub fn envelope_of(config: &RunConfig) -> Result<Option<crate::bubble::HullEnvel
         return Ok(None);
     };
     let hull = config.hull.build().map_err(|e| e.to_string())?;
-    let xs = hull.node_x();
-    Ok(Some(crate::bubble::HullEnvelope {
-        axis_depth_m: env.hull_axis_depth_m,
-        radius_m: hull
-            .node_diameters()
-            .iter()
-            .fold(0.0f64, |m, d| m.max(d / 2.0)),
-        x_min_m: xs[0],
-        x_max_m: xs[xs.len() - 1],
-    }))
+    Ok(Some(crate::scenario::hull_envelope(
+        &hull,
+        env.hull_axis_depth_m,
+    )))
 }
 
 /// The charge depth (m) for a stand-off below the keel (m).
