@@ -19,7 +19,8 @@
 use std::collections::BTreeMap;
 use std::io::{self, Write};
 
-const MAGIC: &[u8; 8] = b"\x89MCAP0\r\n";
+// The first eight bytes of every MCAP file (and its last eight), the `mcap` crate's.
+use mcap::MAGIC;
 
 mod op {
     pub const HEADER: u8 = 0x01;

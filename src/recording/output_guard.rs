@@ -7,8 +7,8 @@ use crate::error::InvalidField;
 use std::io::Read;
 use std::path::Path;
 
-/// The first eight bytes of every MCAP file.
-const MCAP_MAGIC: &[u8; 8] = b"\x89MCAP0\r\n";
+// The first eight bytes of every MCAP file (the `mcap` crate's).
+use mcap::MAGIC as MCAP_MAGIC;
 
 /// Whether `a` and `b` name the same existing file (also through a symbolic or hard link).
 fn same_file(a: &Path, b: &Path) -> bool {
@@ -35,7 +35,7 @@ fn is_mcap_archive(path: &Path) -> bool {
         return false;
     };
     let mut head = [0u8; 8];
-    file.read_exact(&mut head).is_ok() && &head == MCAP_MAGIC
+    file.read_exact(&mut head).is_ok() && head[..] == *MCAP_MAGIC
 }
 
 /// Refuses `output` (given by the command-line option `option`) when it is one of `inputs`

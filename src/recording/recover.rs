@@ -230,8 +230,8 @@ struct McapSalvage {
     run_end_channel: Option<u16>,
 }
 
-/// The first eight bytes of every MCAP file.
-const MCAP_MAGIC: &[u8; 8] = b"\x89MCAP0\r\n";
+// The first eight bytes of every MCAP file (the `mcap` crate's).
+use mcap::MAGIC as MCAP_MAGIC;
 
 /// Bytes of the smallest complete MCAP file: magic (8), a header with empty profile and
 /// library (1 + 8 + 4 + 4), a footer (1 + 8 + 8 + 8 + 4), magic (8).
