@@ -114,6 +114,16 @@ impl<W: Write> Output<W> {
 /// The first chunk's uncompressed size, bytes (see [`McapFile::chunk_limit`]).
 const FIRST_CHUNK_BYTES: usize = 256 << 10;
 
+/// The uncompressed size at which a file's chunk is written after `chunks_written` chunks,
+/// bytes: [`FIRST_CHUNK_BYTES`] doubled once per chunk written, saturating at `largest`.
+/// (`checked_shl` on the size itself is not this: it refuses only shifts of 64 bits or more
+/// and lets the size's bits fall off the top, so from the 47th chunk on the limit was 0 and
+/// every message became a chunk of its own: 2.7 million chunks and 559 MB of RSS for 10⁶ steps.)
+fn chunk_limit_after(chunks_written: u32, largest: usize) -> usize {
+    let factor = 1usize.checked_shl(chunks_written).unwrap_or(usize::MAX);
+    FIRST_CHUNK_BYTES.saturating_mul(factor).min(largest)
+}
+
 /// An MCAP file being written (see the module docs). Schema and channel ids start at 1.
 pub struct McapFile<W: Write> {
     out: Output<W>,
@@ -310,11 +320,7 @@ impl<W: Write> McapFile<W> {
     /// the open chunk, so a run that dies early (a nearly full disk, `kill -9` in its first
     /// seconds) still leaves whole chunks on disk; a long run makes four more chunks.
     fn chunk_limit(&self) -> usize {
-        let doublings = self.chunk_count.min(usize::BITS - 1);
-        FIRST_CHUNK_BYTES
-            .checked_shl(doublings)
-            .unwrap_or(usize::MAX)
-            .min(self.chunk_bytes)
+        chunk_limit_after(self.chunk_count, self.chunk_bytes)
     }
 
     /// Compresses and writes the open chunk and its message indexes.

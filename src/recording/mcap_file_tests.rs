@@ -80,6 +80,59 @@ fn chunks_grow_from_the_first_size_to_the_configured_one() {
     assert!(sizes.len() > limits.len(), "{sizes:?}");
 }
 
+/// The limit never falls as chunks are written, however many: it once did, from the 47th
+/// chunk on (the first size shifted past 64 bits became 0), and a 10⁶-step run wrote every
+/// message as a chunk of its own.
+#[test]
+fn the_chunk_limit_stays_at_the_configured_size_for_any_number_of_chunks() {
+    let largest = 4 << 20;
+    let mut last = 0;
+    for chunks in (0..=300).chain([u32::MAX - 1, u32::MAX]) {
+        let limit = chunk_limit_after(chunks, largest);
+        assert!(limit >= last, "after {chunks} chunks: {limit} < {last}");
+        assert!(limit <= largest, "after {chunks} chunks: {limit}");
+        last = limit;
+    }
+    assert_eq!(chunk_limit_after(0, largest), 256 << 10);
+    assert_eq!(chunk_limit_after(4, largest), largest);
+    assert_eq!(chunk_limit_after(300, largest), largest);
+    assert_eq!(chunk_limit_after(300, usize::MAX), usize::MAX);
+}
+
+/// A long file: 80 chunks, each of them at the configured size (the file-level check of the
+/// test above).
+#[test]
+fn a_file_of_many_chunks_keeps_every_chunk_at_the_configured_size() {
+    let chunk_bytes = 256 << 10;
+    let mut f = McapFile::new(Vec::new(), "ros2", "test", -5, chunk_bytes).unwrap();
+    let schema = f
+        .add_schema("pkg/msg/A", "ros2msg", b"float64[512] x\n")
+        .unwrap();
+    let a = f
+        .add_channel(schema, "/a", "cdr", &BTreeMap::new())
+        .unwrap();
+    let payload = vec![7u8; 4100];
+    let per_chunk = chunk_bytes / (payload.len() + 31) + 1;
+    let messages = 80 * per_chunk;
+    for step in 0..messages as u32 {
+        f.write_message(a, step, u64::from(step), |buf| {
+            buf.extend_from_slice(&payload)
+        })
+        .unwrap();
+    }
+    f.finish().unwrap();
+    let bytes = f.into_inner();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    assert_eq!(summary.chunk_indexes.len(), 80);
+    for (k, c) in summary.chunk_indexes.iter().enumerate() {
+        assert!(
+            c.uncompressed_size >= chunk_bytes as u64,
+            "chunk {k}: {} bytes",
+            c.uncompressed_size
+        );
+    }
+}
+
 #[test]
 fn the_mcap_crate_reads_every_message_summary_and_index_back() {
     let bytes = sample();
