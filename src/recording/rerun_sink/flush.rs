@@ -12,8 +12,12 @@ use super::*;
 pub(super) const BLOCK_BYTES: usize = 24 << 20;
 /// The 3-D scene's frames, the section bars' and the Newton views' rows (each a few entities)
 /// are sent when they hold this many bytes (or at the wall-time bound): before, every 10 000
-/// or 20 000 steps, a quarter of a long run's chunks.
-pub(super) const DRAWING_CHUNK_BYTES: usize = 4 << 20;
+/// or 20 000 steps, a quarter of a long run's chunks. 1 MiB (was 4): these buffers fill slowly
+/// (the section bars took ≈ 8 × 10⁵ steps of the memory benchmark's beam to reach 4 MiB), so
+/// at 4 MiB a run's peak memory still rose between 10⁵ and 10⁶ steps for them alone; peak RSS
+/// of that beam at 10⁵ / 10⁶ steps (three runs each, medians): `steps` 118 / 130 → 106 /
+/// 115 MB, `full` 121 / 131 → 111 / 119 MB; the main job's time unchanged (0.99× CPU).
+pub(super) const DRAWING_CHUNK_BYTES: usize = 1 << 20;
 /// Everything buffered is sent at least this often (wall time), so that a `kill -9` or a power
 /// loss costs the `.rrd` at most this much of the run (the MCAP file: its last 4 MiB chunk).
 const DURABLE_FLUSH_INTERVAL: std::time::Duration = std::time::Duration::from_secs(10);
