@@ -296,8 +296,14 @@ fn recover(path: &std::path::Path, json: bool) -> Result<()> {
                 println!("complete  {} ({} messages)", f.path.display(), f.messages)
             }
             RecoveryAction::Repaired { damaged, stopped } => {
+                let unfinished = match f.unfinished_step_messages {
+                    0 => String::new(),
+                    n => format!(" and {n} message(s) of the next, cut short"),
+                };
                 let reach = match (f.last_step, f.last_time_s) {
-                    (Some(step), Some(t)) => format!(", up to step {step} (t = {t:.6} s)"),
+                    (Some(step), Some(t)) => {
+                        format!(", every step up to step {step} (t = {t:.6} s){unfinished}")
+                    }
                     _ => String::new(),
                 };
                 println!(

@@ -422,7 +422,43 @@ fn after_kill_9_recover_makes_both_files_whole_up_to_the_last_chunk() {
     let energy: Vec<u32> = topics[schema::ENERGY_TOPIC].iter().map(|m| m.0).collect();
     assert!(energy.len() > 100, "{} steps", energy.len());
     assert!(energy.iter().enumerate().all(|(i, &s)| s as usize == i));
-    assert_eq!(end["steps"], *energy.last().unwrap() as u64);
+    // the step recover names is the last whole one: every per-step topic has it, and the
+    // step after it, if any of it was kept, lacks at least one (the crash cut it short)
+    let last_complete = end["steps"].as_u64().unwrap() as u32;
+    let step_topics: Vec<&String> = topics
+        .iter()
+        .filter(|(t, m)| t.as_str() != schema::RUN_END_TOPIC && m.len().abs_diff(energy.len()) <= 1)
+        .map(|(t, _)| t)
+        .collect();
+    assert!(step_topics.len() > 5, "{step_topics:?}");
+    let has = |t: &String, step: u32| topics[t].iter().rev().any(|m| m.0 == step);
+    for t in &step_topics {
+        assert!(
+            has(t, last_complete),
+            "{t}: no message of step {last_complete}"
+        );
+    }
+    let cut = step_topics
+        .iter()
+        .filter(|t| has(t, last_complete + 1))
+        .count();
+    assert!(
+        cut < step_topics.len(),
+        "step {} is whole, yet recover stops at {last_complete}",
+        last_complete + 1
+    );
+    assert!(
+        stdout.contains(&format!("every step up to step {last_complete} ")),
+        "{stdout}"
+    );
+    assert_eq!(
+        cut > 0,
+        stdout.contains("of the next, cut short"),
+        "{cut} topics of step {} kept: {stdout}",
+        last_complete + 1
+    );
+    let last_energy = *energy.last().unwrap();
+    assert!(last_energy == last_complete || last_energy == last_complete + 1);
     let (rrd_messages, rrd_footer) = read_rrd(&rrd_path);
     assert!(rrd_footer, "the repaired .rrd ends with its footer");
     assert_eq!(
@@ -434,7 +470,7 @@ fn after_kill_9_recover_makes_both_files_whole_up_to_the_last_chunk() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(case.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["end"]["status"], "recovered");
-    assert_eq!(summary["end"]["steps"], *energy.last().unwrap() as u64);
+    assert_eq!(summary["end"]["steps"], u64::from(last_complete));
 
     // a second recovery finds both files complete and leaves them alone
     let again = Command::new(WHIPSIM)

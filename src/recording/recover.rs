@@ -62,10 +62,15 @@ pub struct RecoveredFile {
     pub bytes_before: u64,
     /// Size after, bytes.
     pub bytes_after: u64,
-    /// MCAP only: the last recorded step found (`/energy` sequence), if any.
+    /// MCAP only: the last step whose messages are all in the file (its `/energy`
+    /// sequence), if any.
     pub last_step: Option<u64>,
-    /// MCAP only: the log time of the last message, s.
+    /// MCAP only: the simulated time of that step, s.
     pub last_time_s: Option<f64>,
+    /// MCAP only: messages kept after that step, of a step the crash cut short (its first
+    /// channels written, the rest lost with the open chunk); 0 when the file ends at a step's
+    /// end. An export shows that step as a last row with empty cells.
+    pub unfinished_step_messages: u64,
 }
 
 /// Longest record (or decompressed chunk) the salvage reads, bytes, unless the file is longer.
@@ -137,6 +142,7 @@ pub fn recover(path: &Path) -> Result<Vec<RecoveredFile>, RecordingError> {
                 bytes_after: file_size(file),
                 last_step: None,
                 last_time_s: None,
+                unfinished_step_messages: 0,
             })
         })
         .collect();
@@ -225,9 +231,63 @@ fn complete_mcap_messages(path: &Path) -> Result<Option<u64>, RecordingError> {
 struct McapSalvage {
     messages: u64,
     stopped: String,
+    /// The last step complete in the file (its `/energy` sequence), see [`StepTracker`].
     last_step: Option<u64>,
+    /// Its log time, ns.
+    last_step_time_ns: Option<u64>,
+    /// Messages kept after it (an unfinished step's).
+    unfinished_step_messages: u64,
+    /// The latest log time of any message kept, ns.
     last_time_ns: Option<u64>,
     run_end_channel: Option<u16>,
+}
+
+/// Which recorded step is the last whole one in a salvaged file. A recording writes each
+/// step's messages together, all with the step's simulated time as log time, its last one on
+/// the same channel every step. So a step is complete once a message of a later time follows
+/// it, and the file's final step is complete if its last message is on the channel that ended
+/// the step before it; otherwise the crash cut it short (the open chunk held the rest).
+#[derive(Debug, Default)]
+struct StepTracker {
+    /// (log time, `/energy` sequence if seen, messages, channel of the last message).
+    current: Option<(u64, Option<u64>, u64, u16)>,
+    /// The last step known complete: (log time, `/energy` sequence if seen, last channel).
+    complete: Option<(u64, Option<u64>, u16)>,
+}
+
+impl StepTracker {
+    /// One message, in file order; `energy`: whether it is on `/energy` (its sequence is the
+    /// step).
+    fn message(&mut self, log_time: u64, channel: u16, sequence: u32, energy: bool) {
+        let step = energy.then_some(u64::from(sequence));
+        match &mut self.current {
+            Some((time, current_step, count, last)) if log_time <= *time => {
+                *count += 1;
+                *last = channel;
+                if step.is_some() {
+                    *current_step = step;
+                }
+            }
+            _ => {
+                if let Some((time, step, _, last)) = self.current {
+                    self.complete = Some((time, step, last));
+                }
+                self.current = Some((log_time, step, 1, channel));
+            }
+        }
+    }
+
+    /// (the last complete step's log time and step, messages after it).
+    fn finish(&self) -> (Option<(u64, Option<u64>)>, u64) {
+        match (self.current, self.complete) {
+            (None, _) => (None, 0),
+            (Some((time, step, _, last)), Some((_, _, ended))) if last == ended => {
+                (Some((time, step)), 0)
+            }
+            (Some((time, step, _, _)), None) => (Some((time, step)), 0),
+            (Some((_, _, count, _)), Some((time, step, _))) => (Some((time, step)), count),
+        }
+    }
 }
 
 // The first eight bytes of every MCAP file (the `mcap` crate's).
@@ -278,6 +338,7 @@ pub fn recover_mcap(path: &Path) -> Result<RecoveredFile, RecordingError> {
             bytes_after: bytes_before,
             last_step: None,
             last_time_s: None,
+            unfinished_step_messages: 0,
         });
     }
     let temporary = temporary_beside(path);
@@ -300,7 +361,8 @@ pub fn recover_mcap(path: &Path) -> Result<RecoveredFile, RecordingError> {
         bytes_before,
         bytes_after: file_size(path),
         last_step: salvage.last_step,
-        last_time_s: salvage.last_time_ns.map(|t| t as f64 * 1e-9),
+        last_time_s: salvage.last_step_time_ns.map(|t| t as f64 * 1e-9),
+        unfinished_step_messages: salvage.unfinished_step_messages,
     })
 }
 
@@ -358,10 +420,13 @@ fn salvage_mcap(
         messages: 0,
         stopped: "the end of the file".into(),
         last_step: None,
+        last_step_time_ns: None,
+        unfinished_step_messages: 0,
         last_time_ns: None,
         run_end_channel: None,
     };
     let mut energy_channel: Option<u16> = None;
+    let mut steps = StepTracker::default();
     let out = |e: mcap::McapError| write_error(temporary, &e);
     loop {
         let event = match reader.next_event() {
@@ -429,9 +494,12 @@ fn salvage_mcap(
                                 .last_time_ns
                                 .map_or(header.log_time, |t| t.max(header.log_time)),
                         );
-                        if Some(header.channel_id) == energy_channel {
-                            salvage.last_step = Some(header.sequence as u64);
-                        }
+                        steps.message(
+                            header.log_time,
+                            header.channel_id,
+                            header.sequence,
+                            Some(header.channel_id) == energy_channel,
+                        );
                     }
                     Record::Attachment { header, data, .. } => {
                         open("", "", &mut writer)?;
@@ -473,6 +541,12 @@ fn salvage_mcap(
             "the end of the file, inside the MCAP magic".into()
         };
     }
+    let (last, unfinished) = steps.finish();
+    if let Some((time, step)) = last {
+        salvage.last_step_time_ns = Some(time);
+        salvage.last_step = step;
+    }
+    salvage.unfinished_step_messages = unfinished;
     write_recovery_end(&mut writer, &salvage, source_len, temporary)?;
     writer.finish().map_err(out)?;
     let mut inner = writer.into_inner();
@@ -493,11 +567,15 @@ fn write_recovery_end<W: std::io::Write + std::io::Seek>(
     temporary: &Path,
 ) -> Result<(), RecordingError> {
     let steps = salvage.last_step.unwrap_or(0);
-    let time_s = salvage.last_time_ns.unwrap_or(0) as f64 * 1e-9;
+    let time_s = salvage.last_step_time_ns.unwrap_or(0) as f64 * 1e-9;
+    let unfinished = match salvage.unfinished_step_messages {
+        0 => String::new(),
+        n => format!(", then {n} message(s) of the step after it, which the crash cut short"),
+    };
     let description = format!(
         "recovered by `whipsim recover`: the writer stopped without closing the file (killed, \
-         crashed or out of disk); {} messages up to the last complete chunk were kept, up to \
-         step {steps}, t = {time_s:.6} s; the reading stopped at {}",
+         crashed or out of disk); {} messages up to the last complete chunk were kept: every \
+         step up to step {steps}, t = {time_s:.6} s{unfinished}; the reading stopped at {}",
         salvage.messages, salvage.stopped
     );
     let out = |e: mcap::McapError| write_error(temporary, &e);
@@ -625,6 +703,7 @@ pub fn recover_rrd(path: &Path) -> Result<RecoveredFile, RecordingError> {
             bytes_after: bytes_before,
             last_step: None,
             last_time_s: None,
+            unfinished_step_messages: 0,
         });
     }
     if messages == 0 {
@@ -643,6 +722,7 @@ pub fn recover_rrd(path: &Path) -> Result<RecoveredFile, RecordingError> {
         bytes_after: file_size(path),
         last_step: None,
         last_time_s: None,
+        unfinished_step_messages: 0,
     })
 }
 
@@ -677,4 +757,62 @@ fn write_missing_summaries(done: &[RecoveredFile]) -> Result<(), RecordingError>
         super::run_dir::write_json_atomically(&summary, &value)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::StepTracker;
+
+    /// Steps of three channels (1, 2 = `/energy`, 3), step k at time 10k, the last `kept` of
+    /// the last step's messages kept.
+    fn tracker(steps: u32, kept_of_last: usize) -> StepTracker {
+        let mut t = StepTracker::default();
+        for step in 0..steps {
+            let channels: &[u16] = if step + 1 == steps {
+                &[1, 2, 3][..kept_of_last]
+            } else {
+                &[1, 2, 3]
+            };
+            for &c in channels {
+                t.message(u64::from(step) * 10, c, step, c == 2);
+            }
+        }
+        t
+    }
+
+    #[test]
+    fn a_file_ending_at_a_step_end_has_no_unfinished_step() {
+        assert_eq!(tracker(5, 3).finish(), (Some((40, Some(4))), 0));
+        assert_eq!(tracker(1, 3).finish(), (Some((0, Some(0))), 0));
+    }
+
+    #[test]
+    fn a_step_cut_short_is_not_counted_whole_whether_or_not_its_energy_was_kept() {
+        // cut after channel 1: the energy of step 4 was lost
+        assert_eq!(tracker(5, 1).finish(), (Some((30, Some(3))), 1));
+        // cut after the energy: step 4's energy is there, the step is still not whole
+        assert_eq!(tracker(5, 2).finish(), (Some((30, Some(3))), 2));
+    }
+
+    #[test]
+    fn per_iteration_messages_of_a_step_share_its_time() {
+        // a step's Newton iterations (channel 9, any count) before its per-step channels
+        let mut t = StepTracker::default();
+        for (step, iterations) in [(0u32, 3), (1, 5), (2, 2)] {
+            for i in 0..iterations {
+                t.message(u64::from(step), 9, 100 * step + i, false);
+            }
+            for c in [1u16, 2, 3] {
+                t.message(u64::from(step), c, step, c == 2);
+            }
+        }
+        assert_eq!(t.finish(), (Some((2, Some(2))), 0));
+        t.message(3, 9, 300, false);
+        assert_eq!(t.finish(), (Some((2, Some(2))), 1));
+    }
+
+    #[test]
+    fn nothing_read_is_no_step() {
+        assert_eq!(StepTracker::default().finish(), (None, 0));
+    }
 }
