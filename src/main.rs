@@ -104,7 +104,7 @@ enum Command {
     /// Rebuilds a Rerun recording (.rrd) from an archived MCAP run: the Rerun path for an
     /// archive (Rerun's own MCAP import shows whipsim's messages as struct columns, not plots).
     Replay {
-        /// The MCAP file (`recordings/<study>/<run-id>/<case>/run.mcap`).
+        /// The run: a case folder (`recordings/<study>/<run-id>/<case>`) or its run.mcap.
         mcap: PathBuf,
         /// The .rrd to write.
         #[arg(long)]
@@ -448,6 +448,8 @@ fn dispatch(cli: Cli) -> Result<()> {
             Ok(())
         }
         Some(Command::Replay { mcap, rrd }) => {
+            // a case folder stands for its run.mcap, as for export and compare
+            let mcap = whipsim::recording::export::mcap_path(&mcap)?;
             whipsim::recording::check_output_file("--rrd", &rrd, &[&mcap])?;
             let stats = whipsim::recording::replay::replay(&mcap, &rrd)?;
             println!("wrote {} ({stats})", rrd.display());

@@ -298,6 +298,19 @@ fn replay_export_and_compare_refuse_to_write_over_an_archive() {
     let (status, stderr) = whipsim_in(&dir, &["replay", "--rrd", "replayed.rrd", &mcap]);
     assert_eq!(status, Some(0), "{stderr}");
     assert!(dir.join("replayed.rrd").exists());
+    // and from the case folder, as export and compare take it (it was "Is a directory")
+    let (status, stderr) = whipsim_in(&dir, &["replay", "--rrd", "from_folder.rrd", case]);
+    assert_eq!(status, Some(0), "{stderr}");
+    assert_eq!(
+        std::fs::metadata(dir.join("from_folder.rrd"))
+            .map(|m| m.len() > 0)
+            .ok(),
+        Some(true)
+    );
+    // a folder without a recording is named as such
+    let (status, stderr) = whipsim_in(&dir, &["replay", "--rrd", "none.rrd", "recordings"]);
+    assert_ne!(status, Some(0));
+    assert!(!stderr.contains("Is a directory"), "{stderr}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
