@@ -272,15 +272,20 @@ fn recover(path: &std::path::Path, json: bool) -> Result<()> {
         .with_context(|| format!("recovering {}", path.display()))?;
     let failed = files
         .iter()
-        .filter(|f| matches!(f.action, RecoveryAction::Unrecoverable { .. }))
+        .filter(|f| {
+            matches!(
+                f.action,
+                RecoveryAction::Unrecoverable { .. } | RecoveryAction::InUse
+            )
+        })
         .count();
     let outcome = || {
         if failed == 0 {
             Ok(())
         } else {
             Err(anyhow::anyhow!(
-                "{failed} of {} file(s) under {} could not be recovered (left as they were; \
-                 see above)",
+                "{failed} of {} file(s) under {} could not be recovered or are still being \
+                 written (left as they were; see above)",
                 files.len(),
                 path.display()
             ))
@@ -318,6 +323,12 @@ fn recover(path: &std::path::Path, json: bool) -> Result<()> {
             RecoveryAction::Unrecoverable { reason } => {
                 println!("failed    {}: {reason}", f.path.display())
             }
+            RecoveryAction::InUse => println!(
+                "in use    {}: a running process is still writing it (left alone: let the run \
+                 end, or stop it with Ctrl-C, which closes its files; recover only what a \
+                 killed run left)",
+                f.path.display()
+            ),
         }
     }
     outcome()

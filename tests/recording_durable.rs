@@ -774,3 +774,52 @@ fn full_disk(size: &str) {
     assert!(messages > 0 && footer);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `whipsim recover` on a run that is still going leaves its files alone: it used to "repair"
+/// the open `.mcap` by renaming it, and the run went on writing into the renamed original
+/// (`run.mcap.damaged`, complete at the end) while `run.mcap` stopped where the run was then.
+/// `export` says that the run is still writing the file instead of calling it cut off. Once
+/// the run has closed its files (SIGTERM), both find them complete.
+#[test]
+fn recover_and_export_leave_a_file_that_is_still_being_written_alone() {
+    let dir = temp_dir("live");
+    let (mut child, case) = start_long_study(&dir, "live", Stdio::null());
+    wait_for_size(&mut child, &case.join("run.mcap"), 1_500_000);
+    wait_for_size(&mut child, &case.join("run.rrd"), 1_000_000);
+    let recover = Command::new(WHIPSIM)
+        .arg("recover")
+        .arg(&case)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&recover.stdout);
+    assert_eq!(recover.status.code(), Some(1), "{stdout}");
+    assert_eq!(stdout.matches("in use").count(), 2, "{stdout}");
+    assert!(!case.join("run.mcap.damaged").exists() && !case.join("run.rrd.damaged").exists());
+    let export = Command::new(WHIPSIM)
+        .args(["export", "--format", "csv", "--out"])
+        .arg(dir.join("live.csv"))
+        .arg(&case)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&export.stderr);
+    assert!(!export.status.success(), "{stderr}");
+    assert!(stderr.contains("still writing"), "{stderr}");
+    assert!(child.try_wait().unwrap().is_none(), "the run went on");
+    // SAFETY: kill(2) on the pid of a child this test spawned and has not yet reaped
+    assert_eq!(
+        unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGTERM) },
+        0
+    );
+    child.wait().unwrap();
+    let again = Command::new(WHIPSIM)
+        .arg("recover")
+        .arg(&case)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&again.stdout);
+    assert!(again.status.success(), "{stdout}");
+    assert_eq!(stdout.matches("complete").count(), 2, "{stdout}");
+    let (topics, _) = read_mcap(&case.join("run.mcap"));
+    assert_eq!(run_end(&topics)["status"], "interrupted");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -45,15 +45,23 @@ pub struct RecordingHead {
     pub channels: Vec<ChannelRecord>,
 }
 
+/// What a file still open in its writer is told (see [`super::write_lock`]).
+const STILL_WRITTEN: &str = "a running process is still writing this file (the run is not \
+     over; its summary section is written when it closes): export, replay and compare read a \
+     closed file. Let the run end, or stop it with Ctrl-C, which closes its files";
+
 /// What a reader error says, with the file; a file that ends inside a record (a run killed or
 /// stopped by a full disk before it closed its files) gets the way out.
 fn mcap_error(path: &Path, e: impl std::fmt::Display) -> RecordingError {
     let text = e.to_string();
-    let hint = if text.contains("ended in the middle of a record") {
+    let hint = if super::write_lock::is_being_written(path) {
+        format!(" ({STILL_WRITTEN})")
+    } else if text.contains("ended in the middle of a record") {
         " (the file is cut off: a run that was killed or ran out of disk before closing it; \
          `whipsim recover` on its folder rewrites it readable up to its last whole chunk)"
+            .to_string()
     } else {
-        ""
+        String::new()
     };
     RecordingError::Mcap(format!("{}: {text}{hint}", path.display()))
 }
@@ -103,6 +111,10 @@ impl RecordingHead {
     pub fn from_file(path: &Path) -> Result<Self, RecordingError> {
         match Self::from_summary(path)? {
             Some(head) => Ok(head),
+            // no summary yet: the writer may still be at work (a file is read once closed)
+            None if super::write_lock::is_being_written(path) => Err(RecordingError::Mcap(
+                format!("{}: {STILL_WRITTEN}", path.display()),
+            )),
             None => Self::from_scan(path),
         }
     }

@@ -243,6 +243,7 @@ impl McapSink {
             path: path.to_path_buf(),
             source: e,
         })?;
+        super::write_lock::mark_being_written(&file);
         let writer = McapFile::new(
             BufWriter::with_capacity(1 << 16, file),
             "ros2",

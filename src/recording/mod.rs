@@ -58,6 +58,7 @@ pub mod schema;
 mod series;
 mod settings;
 mod sink;
+pub mod write_lock;
 mod writer_thread;
 
 pub use blueprint::{default_layout, newton_layout, send_default_layout, LayoutContent};

@@ -47,6 +47,10 @@ pub enum RecoveryAction {
         /// Why, with the file and the OS error where there is one.
         reason: String,
     },
+    /// A running process is still writing the file (it holds the file's write lock, see
+    /// [`super::write_lock`]): left alone. A repair would rename it under the writer, which
+    /// would go on writing into the renamed original while the repaired copy stopped short.
+    InUse,
 }
 
 /// One file recovery looked at.
@@ -151,6 +155,19 @@ pub fn recover(path: &Path) -> Result<Vec<RecoveredFile>, RecordingError> {
 }
 
 fn recover_file(path: &Path) -> Result<RecoveredFile, RecordingError> {
+    if super::write_lock::is_being_written(path) {
+        let bytes = file_size(path);
+        return Ok(RecoveredFile {
+            path: path.to_path_buf(),
+            action: RecoveryAction::InUse,
+            messages: 0,
+            bytes_before: bytes,
+            bytes_after: bytes,
+            last_step: None,
+            last_time_s: None,
+            unfinished_step_messages: 0,
+        });
+    }
     match path.extension().and_then(|e| e.to_str()) {
         Some("mcap") => recover_mcap(path),
         Some("rrd") => recover_rrd(path),

@@ -110,6 +110,7 @@ impl RrdFileSink {
             source,
         };
         let file = File::create(path).map_err(io)?;
+        super::write_lock::mark_being_written(&file);
         let encoder = Encoder::new_eager(
             CrateVersion::LOCAL,
             EncodingOptions::PROTOBUF_COMPRESSED,
