@@ -324,9 +324,9 @@ fn recover(path: &std::path::Path, json: bool) -> Result<()> {
                 println!("failed    {}: {reason}", f.path.display())
             }
             RecoveryAction::InUse => println!(
-                "in use    {}: a running process is still writing it (left alone: let the run \
-                 end, or stop it with Ctrl-C, which closes its files; recover only what a \
-                 killed run left)",
+                "in use    {}: another process holds it: the run, still writing it, or a \
+                 second `whipsim recover` (left alone: let the run end, or stop it with Ctrl-C, \
+                 which closes its files; recover only what a killed run left)",
                 f.path.display()
             ),
         }

@@ -47,9 +47,11 @@ pub enum RecoveryAction {
         /// Why, with the file and the OS error where there is one.
         reason: String,
     },
-    /// A running process is still writing the file (it holds the file's write lock, see
-    /// [`super::write_lock`]): left alone. A repair would rename it under the writer, which
-    /// would go on writing into the renamed original while the repaired copy stopped short.
+    /// Another process holds the file's lock (see [`super::write_lock`]): the run's writer,
+    /// still at work, or a second `recover` of the same file. Left alone: a repair would rename
+    /// it under the writer, which would go on writing into the renamed original while the
+    /// repaired copy stopped short (or, under a second `recover`, rename its repair over the
+    /// kept original).
     InUse,
 }
 
@@ -155,7 +157,10 @@ pub fn recover(path: &Path) -> Result<Vec<RecoveredFile>, RecordingError> {
 }
 
 fn recover_file(path: &Path) -> Result<RecoveredFile, RecordingError> {
-    if super::write_lock::is_being_written(path) {
+    // held until the repair is swapped in: a running writer, or a second `recover` of the
+    // same file, makes this `None`
+    let held = super::write_lock::hold(path);
+    if held.is_none() && path.exists() {
         let bytes = file_size(path);
         return Ok(RecoveredFile {
             path: path.to_path_buf(),
@@ -168,6 +173,7 @@ fn recover_file(path: &Path) -> Result<RecoveredFile, RecordingError> {
             unfinished_step_messages: 0,
         });
     }
+    let _held = held;
     match path.extension().and_then(|e| e.to_str()) {
         Some("mcap") => recover_mcap(path),
         Some("rrd") => recover_rrd(path),

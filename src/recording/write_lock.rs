@@ -28,6 +28,25 @@ pub(crate) fn mark_being_written(file: &File) {
     let _ = file;
 }
 
+/// Takes the mark on the existing file at `path` for the caller (`whipsim recover`, while it
+/// repairs the file): `Some(handle)`, held until the handle is dropped, or `None` when another
+/// process holds it (the run's writer, or a second `recover` of the same file). A file that
+/// cannot be opened, or a file system without `flock`, gives an unlocked handle or `None` for
+/// a missing file the caller then reports as it would have.
+pub(crate) fn hold(path: &Path) -> Option<File> {
+    let file = File::open(path).ok()?;
+    #[cfg(unix)]
+    {
+        use std::os::fd::AsRawFd;
+        // SAFETY: as above; the lock goes with `file`.
+        let result = unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) };
+        if result != 0 && std::io::Error::last_os_error().kind() == std::io::ErrorKind::WouldBlock {
+            return None;
+        }
+    }
+    Some(file)
+}
+
 /// Whether a running process holds the mark of [`mark_being_written`] on the file at `path`
 /// (false when the file cannot be opened, or the file system has no `flock`).
 pub fn is_being_written(path: &Path) -> bool {
@@ -65,8 +84,12 @@ mod tests {
             is_being_written(&path),
             "the check itself leaves the mark alone"
         );
+        assert!(hold(&path).is_none(), "a second holder is refused");
         drop(file);
         assert!(!is_being_written(&path), "closed: the mark is gone");
+        let held = hold(&path).expect("free again");
+        assert!(is_being_written(&path) && hold(&path).is_none());
+        drop(held);
         assert!(!is_being_written(&dir.join("missing.mcap")));
         std::fs::remove_dir_all(&dir).unwrap();
     }
