@@ -338,6 +338,15 @@ fn whole_chunks_message_count(path: &Path) -> u64 {
     lenient_count_of(&bytes[..end])
 }
 
+/// `whipsim recover PATH`, run to its end.
+fn recover(path: &Path) -> std::process::Output {
+    Command::new(WHIPSIM)
+        .arg("recover")
+        .arg(path)
+        .output()
+        .unwrap()
+}
+
 fn lenient_count_of(bytes: &[u8]) -> u64 {
     let options = mcap::read::Options::IgnoreEndMagic.into();
     let Ok(stream) = mcap::MessageStream::new_with_options(bytes, options) else {
@@ -393,11 +402,7 @@ fn after_kill_9_recover_makes_both_files_whole_up_to_the_last_chunk() {
     assert!(!rrd_footer_before, "a killed writer leaves no .rrd footer");
     assert!(!case.join("summary.json").exists());
 
-    let output = Command::new(WHIPSIM)
-        .arg("recover")
-        .arg(out.join("killed").join("run-0001"))
-        .output()
-        .unwrap();
+    let output = recover(&out.join("killed").join("run-0001"));
     let stdout = String::from_utf8_lossy(&output.stdout);
     assert!(
         output.status.success(),
@@ -473,11 +478,7 @@ fn after_kill_9_recover_makes_both_files_whole_up_to_the_last_chunk() {
     assert_eq!(summary["end"]["steps"], u64::from(last_complete));
 
     // a second recovery finds both files complete and leaves them alone
-    let again = Command::new(WHIPSIM)
-        .arg("recover")
-        .arg(&case)
-        .output()
-        .unwrap();
+    let again = recover(&case);
     let stdout = String::from_utf8_lossy(&again.stdout);
     assert!(again.status.success());
     assert_eq!(stdout.matches("complete").count(), 2, "{stdout}");
@@ -532,11 +533,7 @@ fn recover_repairs_every_file_it_can_an_empty_archive_included_and_names_the_one
     let stray = run.join("notes.mcap");
     std::fs::write(&stray, "not a recording\n").unwrap();
 
-    let output = Command::new(WHIPSIM)
-        .arg("recover")
-        .arg(&run)
-        .output()
-        .unwrap();
+    let output = recover(&run);
     let stdout = String::from_utf8_lossy(&output.stdout);
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "{stdout}{stderr}");
@@ -651,11 +648,7 @@ fn a_write_error_stops_the_run_naming_the_file_and_the_os_error() {
         serde_json::from_str(&std::fs::read_to_string(case.join("summary.json")).unwrap()).unwrap();
     assert_ne!(summary["case"]["status"], "completed");
     // what was written is recoverable
-    let output = Command::new(WHIPSIM)
-        .arg("recover")
-        .arg(&case)
-        .output()
-        .unwrap();
+    let output = recover(&case);
     assert!(
         output.status.success(),
         "{}",
@@ -731,11 +724,7 @@ fn full_disk(size: &str) {
         v
     };
     let before = sizes(&case);
-    let in_place = Command::new(WHIPSIM)
-        .arg("recover")
-        .arg(&case)
-        .output()
-        .unwrap();
+    let in_place = recover(&case);
     let said = String::from_utf8_lossy(&in_place.stdout).into_owned()
         + &String::from_utf8_lossy(&in_place.stderr);
     assert!(!in_place.status.success(), "{said}");
@@ -758,11 +747,7 @@ fn full_disk(size: &str) {
     if let Some(text) = summary {
         serde_json::from_str::<serde_json::Value>(&text).expect("summary.json is whole");
     }
-    let output = Command::new(WHIPSIM)
-        .arg("recover")
-        .arg(&copy)
-        .output()
-        .unwrap();
+    let output = recover(&copy);
     assert!(
         output.status.success(),
         "{}",
@@ -786,13 +771,9 @@ fn recover_and_export_leave_a_file_that_is_still_being_written_alone() {
     let (mut child, case) = start_long_study(&dir, "live", Stdio::null());
     wait_for_size(&mut child, &case.join("run.mcap"), 1_500_000);
     wait_for_size(&mut child, &case.join("run.rrd"), 1_000_000);
-    let recover = Command::new(WHIPSIM)
-        .arg("recover")
-        .arg(&case)
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&recover.stdout);
-    assert_eq!(recover.status.code(), Some(1), "{stdout}");
+    let live = recover(&case);
+    let stdout = String::from_utf8_lossy(&live.stdout);
+    assert_eq!(live.status.code(), Some(1), "{stdout}");
     assert_eq!(stdout.matches("in use").count(), 2, "{stdout}");
     assert!(!case.join("run.mcap.damaged").exists() && !case.join("run.rrd.damaged").exists());
     let export = Command::new(WHIPSIM)
@@ -811,11 +792,7 @@ fn recover_and_export_leave_a_file_that_is_still_being_written_alone() {
         0
     );
     child.wait().unwrap();
-    let again = Command::new(WHIPSIM)
-        .arg("recover")
-        .arg(&case)
-        .output()
-        .unwrap();
+    let again = recover(&case);
     let stdout = String::from_utf8_lossy(&again.stdout);
     assert!(again.status.success(), "{stdout}");
     assert_eq!(stdout.matches("complete").count(), 2, "{stdout}");

@@ -40,11 +40,9 @@ fn sample() -> Vec<u8> {
     f.into_inner()
 }
 
-/// Chunks start small and double up to the configured size, so a run that dies early
-/// still leaves whole chunks on disk.
-#[test]
-fn chunks_grow_from_the_first_size_to_the_configured_one() {
-    let chunk_bytes = 1 << 20;
+/// The uncompressed sizes of the chunks of a file of `messages` messages of 4100 bytes (a
+/// record of 4131 bytes each) written with chunks of up to `chunk_bytes`.
+fn chunk_sizes(chunk_bytes: usize, messages: u32) -> Vec<u64> {
     let mut f = McapFile::new(Vec::new(), "ros2", "test", -5, chunk_bytes).unwrap();
     let schema = f
         .add_schema("pkg/msg/A", "ros2msg", b"float64[512] x\n")
@@ -52,8 +50,8 @@ fn chunks_grow_from_the_first_size_to_the_configured_one() {
     let a = f
         .add_channel(schema, "/a", "cdr", &BTreeMap::new())
         .unwrap();
-    let payload = vec![7u8; 4100];
-    for step in 0..1200u32 {
+    let payload = vec![7u8; MESSAGE_BYTES];
+    for step in 0..messages {
         f.write_message(a, step, u64::from(step), |buf| {
             buf.extend_from_slice(&payload)
         })
@@ -62,14 +60,24 @@ fn chunks_grow_from_the_first_size_to_the_configured_one() {
     f.finish().unwrap();
     let bytes = f.into_inner();
     let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
-    let sizes: Vec<u64> = summary
+    summary
         .chunk_indexes
         .iter()
         .map(|c| c.uncompressed_size)
-        .collect();
+        .collect()
+}
+
+/// The payload of each message of [`chunk_sizes`], bytes.
+const MESSAGE_BYTES: usize = 4100;
+
+/// Chunks start small and double up to the configured size, so a run that dies early
+/// still leaves whole chunks on disk.
+#[test]
+fn chunks_grow_from_the_first_size_to_the_configured_one() {
+    let sizes = chunk_sizes(1 << 20, 1200);
     // a message record is its payload plus 31 bytes: a chunk closes on the message that
     // reaches its limit
-    let record = payload.len() as u64 + 31;
+    let record = MESSAGE_BYTES as u64 + 31;
     let limits = [256 << 10, 512 << 10, 1 << 20, 1 << 20];
     for (k, (&size, &limit)) in sizes.iter().zip(&limits).enumerate() {
         assert!(
@@ -104,32 +112,11 @@ fn the_chunk_limit_stays_at_the_configured_size_for_any_number_of_chunks() {
 #[test]
 fn a_file_of_many_chunks_keeps_every_chunk_at_the_configured_size() {
     let chunk_bytes = 256 << 10;
-    let mut f = McapFile::new(Vec::new(), "ros2", "test", -5, chunk_bytes).unwrap();
-    let schema = f
-        .add_schema("pkg/msg/A", "ros2msg", b"float64[512] x\n")
-        .unwrap();
-    let a = f
-        .add_channel(schema, "/a", "cdr", &BTreeMap::new())
-        .unwrap();
-    let payload = vec![7u8; 4100];
-    let per_chunk = chunk_bytes / (payload.len() + 31) + 1;
-    let messages = 80 * per_chunk;
-    for step in 0..messages as u32 {
-        f.write_message(a, step, u64::from(step), |buf| {
-            buf.extend_from_slice(&payload)
-        })
-        .unwrap();
-    }
-    f.finish().unwrap();
-    let bytes = f.into_inner();
-    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
-    assert_eq!(summary.chunk_indexes.len(), 80);
-    for (k, c) in summary.chunk_indexes.iter().enumerate() {
-        assert!(
-            c.uncompressed_size >= chunk_bytes as u64,
-            "chunk {k}: {} bytes",
-            c.uncompressed_size
-        );
+    let per_chunk = chunk_bytes / (MESSAGE_BYTES + 31) + 1;
+    let sizes = chunk_sizes(chunk_bytes, 80 * per_chunk as u32);
+    assert_eq!(sizes.len(), 80);
+    for (k, &size) in sizes.iter().enumerate() {
+        assert!(size >= chunk_bytes as u64, "chunk {k}: {size} bytes");
     }
 }
 
