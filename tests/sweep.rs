@@ -329,3 +329,57 @@ fn latin_hypercube_and_slurm_script() {
     assert!(script.contains("#SBATCH --time=00:05:00\n"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Locks left by runners that are gone are taken over; a live runner's lock is honoured. The
+/// locks are written as a runner writes them (`results/<point>.lock`: host and process id).
+/// Before, a lock whose process id belonged to a zombie (a `kill -9`ed runner in a container
+/// whose init does not reap), to a process started later (a reused id), or that named no
+/// process (killed between creating the file and writing it) held its point forever.
+#[test]
+fn stale_point_locks_are_taken_over_and_live_ones_honoured() {
+    let dir = scratch("locks");
+    let sweep = write_sweep(
+        &dir,
+        "locks",
+        "[[parameter]]\npath = \"damping\"\nvalues = [[], [{ kind = \"modal\", zeta = 0.01 }], [{ kind = \"modal\", zeta = 0.02 }], [{ kind = \"modal\", zeta = 0.03 }]]\nlabels = [\"none\", \"one\", \"two\", \"three\"]\n",
+    );
+    let results = dir.join("o/locks/results");
+    std::fs::create_dir_all(&results).unwrap();
+    let host = std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .unwrap()
+        .trim()
+        .to_string();
+    let lock = |point: &str, text: &str, age_s: u64| {
+        let path = results.join(format!("{point}.lock"));
+        std::fs::write(&path, text).unwrap();
+        let file = std::fs::File::options().write(true).open(&path).unwrap();
+        let when = std::time::SystemTime::now() - std::time::Duration::from_secs(age_s);
+        file.set_modified(when).unwrap();
+    };
+    // p0000: a zombie's lock (a child killed, not reaped until the end of the test)
+    let mut zombie = Command::new("sleep").arg("60").spawn().unwrap();
+    zombie.kill().unwrap();
+    lock("p0000", &format!("{host} {}", zombie.id()), 0);
+    // p0001: this test's own id, in a lock written a day before the test started (reused)
+    lock("p0001", &format!("{host} {}", std::process::id()), 86_400);
+    // p0002: a lock that names no runner, a minute old
+    lock("p0002", "", 60);
+    // p0003: a live runner's lock (this test's process, written now): honoured
+    lock("p0003", &format!("{host} {}", std::process::id()), 0);
+    let out = whipsim(
+        &["sweep", sweep.to_str().unwrap(), "--out", "o", "--quiet"],
+        &dir,
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("3 completed, 0 not completed, 0 already done, 1 held by another runner"),
+        "{err}"
+    );
+    for point in ["p0000", "p0001", "p0002"] {
+        assert!(results.join(format!("{point}.json")).exists(), "{point}");
+        assert!(!results.join(format!("{point}.lock")).exists(), "{point}");
+    }
+    assert!(results.join("p0003.lock").exists() && !results.join("p0003.json").exists());
+    zombie.wait().unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -14,6 +14,7 @@ pub mod levels;
 pub mod parquet_file;
 pub mod path;
 pub mod plan;
+pub mod runner_liveness;
 pub mod slurm;
 pub mod store;
 pub mod table;

@@ -18,6 +18,7 @@ use super::error::SweepError;
 use super::undex::UndexFactors;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::time::SystemTime;
 
 /// The numbers a point reports.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -174,7 +175,8 @@ impl SweepDir {
     }
 
     /// Takes the lock of point `id`; None when another live runner holds it. A lock left by a
-    /// dead process on this host (kill -9) is taken over.
+    /// runner of this host that is gone (kill -9, a zombie, a reused process id, a name never
+    /// written) is taken over ([`super::runner_liveness`]).
     pub fn lock(&self, id: &str) -> Result<Option<PointLock>, SweepError> {
         let path = self.path.join("results").join(format!("{id}.lock"));
         let me = format!("{} {}", hostname(), std::process::id());
@@ -194,9 +196,12 @@ impl SweepDir {
                     let holder = std::fs::read_to_string(&path).unwrap_or_default();
                     let mut parts = holder.split_whitespace();
                     let (host, pid) = (parts.next().unwrap_or(""), parts.next().unwrap_or(""));
-                    let stale = host == hostname()
-                        && !pid.is_empty()
-                        && !Path::new("/proc").join(pid).exists();
+                    let written = std::fs::metadata(&path).and_then(|m| m.modified()).ok();
+                    // a lock naming no host yet is this host's (a runner killed between
+                    // creating the file and writing its name)
+                    let here = host.is_empty() || host == hostname();
+                    let stale =
+                        here && !super::runner_liveness::holds(pid, written, SystemTime::now());
                     if !stale {
                         return Ok(None);
                     }
