@@ -160,7 +160,7 @@ fn recover_file(path: &Path) -> Result<RecoveredFile, RecordingError> {
     // held until the repair is swapped in: a running writer, or a second `recover` of the
     // same file, makes this `None`
     let held = super::write_lock::hold(path);
-    if held.is_none() && path.exists() {
+    if matches!(held, super::write_lock::Hold::InUse) {
         let bytes = file_size(path);
         return Ok(RecoveredFile {
             path: path.to_path_buf(),

@@ -28,23 +28,38 @@ pub(crate) fn mark_being_written(file: &File) {
     let _ = file;
 }
 
+/// What [`hold`] found.
+#[derive(Debug)]
+pub(crate) enum Hold {
+    /// The mark is the caller's until this is dropped (or the file system has no `flock`:
+    /// nothing is marked); the handle is kept only for its lock.
+    Held {
+        /// The open file the lock belongs to.
+        _file: File,
+    },
+    /// Another process holds it: the run's writer, or a second `whipsim recover`.
+    InUse,
+    /// The file could not be opened (it is missing, or not readable): the caller goes on and
+    /// reports what it finds.
+    Unopened,
+}
+
 /// Takes the mark on the existing file at `path` for the caller (`whipsim recover`, while it
-/// repairs the file): `Some(handle)`, held until the handle is dropped, or `None` when another
-/// process holds it (the run's writer, or a second `recover` of the same file). A file that
-/// cannot be opened, or a file system without `flock`, gives an unlocked handle or `None` for
-/// a missing file the caller then reports as it would have.
-pub(crate) fn hold(path: &Path) -> Option<File> {
-    let file = File::open(path).ok()?;
+/// repairs the file).
+pub(crate) fn hold(path: &Path) -> Hold {
+    let Ok(file) = File::open(path) else {
+        return Hold::Unopened;
+    };
     #[cfg(unix)]
     {
         use std::os::fd::AsRawFd;
         // SAFETY: as above; the lock goes with `file`.
         let result = unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) };
         if result != 0 && std::io::Error::last_os_error().kind() == std::io::ErrorKind::WouldBlock {
-            return None;
+            return Hold::InUse;
         }
     }
-    Some(file)
+    Hold::Held { _file: file }
 }
 
 /// Whether a running process holds the mark of [`mark_being_written`] on the file at `path`
@@ -84,12 +99,17 @@ mod tests {
             is_being_written(&path),
             "the check itself leaves the mark alone"
         );
-        assert!(hold(&path).is_none(), "a second holder is refused");
+        assert!(
+            matches!(hold(&path), Hold::InUse),
+            "a second holder is refused"
+        );
         drop(file);
         assert!(!is_being_written(&path), "closed: the mark is gone");
-        let held = hold(&path).expect("free again");
-        assert!(is_being_written(&path) && hold(&path).is_none());
+        let held = hold(&path);
+        assert!(matches!(held, Hold::Held { .. }), "free again");
+        assert!(is_being_written(&path) && matches!(hold(&path), Hold::InUse));
         drop(held);
+        assert!(matches!(hold(&dir.join("missing.mcap")), Hold::Unopened));
         assert!(!is_being_written(&dir.join("missing.mcap")));
         std::fs::remove_dir_all(&dir).unwrap();
     }
