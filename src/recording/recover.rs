@@ -158,7 +158,7 @@ pub fn recover(path: &Path) -> Result<Vec<RecoveredFile>, RecordingError> {
 
 fn recover_file(path: &Path) -> Result<RecoveredFile, RecordingError> {
     // held until the repair is swapped in: a running writer, or a second `recover` of the
-    // same file, makes this `None`
+    // same file, makes it `InUse`
     let held = super::write_lock::hold(path);
     if matches!(held, super::write_lock::Hold::InUse) {
         let bytes = file_size(path);
@@ -517,12 +517,16 @@ fn salvage_mcap(
                                 .last_time_ns
                                 .map_or(header.log_time, |t| t.max(header.log_time)),
                         );
-                        steps.message(
-                            header.log_time,
-                            header.channel_id,
-                            header.sequence,
-                            Some(header.channel_id) == energy_channel,
-                        );
+                        // the end record of a run killed while it closed its files is no
+                        // step's
+                        if Some(header.channel_id) != salvage.run_end_channel {
+                            steps.message(
+                                header.log_time,
+                                header.channel_id,
+                                header.sequence,
+                                Some(header.channel_id) == energy_channel,
+                            );
+                        }
                     }
                     Record::Attachment { header, data, .. } => {
                         open("", "", &mut writer)?;
