@@ -463,7 +463,8 @@ fn dispatch(cli: Cli) -> Result<()> {
             let mcap = whipsim::recording::export::mcap_path(&mcap)?;
             whipsim::recording::check_output_file("--rrd", &rrd, &[&mcap])?;
             let stats = whipsim::recording::replay::replay(&mcap, &rrd)?;
-            println!("wrote {} ({stats})", rrd.display());
+            // on stderr: the .rrd itself may be going to stdout (`--rrd /dev/stdout | rerun -`)
+            eprintln!("wrote {} ({stats})", rrd.display());
             Ok(())
         }
         Some(Command::Export {
@@ -476,7 +477,8 @@ fn dispatch(cli: Cli) -> Result<()> {
                 whipsim::recording::check_output_file("--out", out, &[&input])?;
             }
             let stats = whipsim::recording::export::export(&run_dir, format, out.as_deref())?;
-            println!(
+            // on stderr: the table itself may be going to stdout (`--out /dev/stdout`)
+            eprintln!(
                 "wrote {} ({} rows, {} columns)",
                 stats.path.display(),
                 stats.rows,

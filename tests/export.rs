@@ -292,3 +292,82 @@ fn arrow_select_concat(batches: &[RecordBatch]) -> RecordBatch {
     assert_eq!(batches.len(), 1, "one row group, one batch at this size");
     batches[0].clone()
 }
+
+/// The output of `whipsim export` that is not a regular file: `--out /dev/stdout` sends the
+/// table down a pipe (the "wrote" line goes to stderr, so the table stays whole), a FIFO is
+/// written in place, and a character device stays one. Before, the export was written beside
+/// the target and renamed over it: run as root, `--out /dev/full` turned the device into a
+/// regular file, and `--out /dev/stdout` hung (the output check read the pipe for an MCAP
+/// magic that only the command itself would write). A folder is refused, naming it.
+#[test]
+fn export_writes_pipes_and_devices_in_place_and_refuses_a_folder() {
+    use std::os::unix::fs::FileTypeExt;
+    use std::process::{Command, Stdio};
+    let root = std::env::temp_dir().join(format!("whipsim-export-special-{}", std::process::id()));
+    std::fs::remove_dir_all(&root).ok();
+    let case = record_bubble_case(&root);
+    let whipsim = env!("CARGO_BIN_EXE_whipsim");
+    let expected = export(&case, ExportFormat::Csv, Some(&root.join("table.csv"))).unwrap();
+    let table = std::fs::read_to_string(&expected.path).unwrap();
+
+    // stdout, a pipe
+    let piped = Command::new(whipsim)
+        .args(["export", "--format", "csv", "--out", "/dev/stdout"])
+        .arg(&case)
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&piped.stderr);
+    assert!(piped.status.success(), "{stderr}");
+    assert_eq!(String::from_utf8_lossy(&piped.stdout), table);
+    assert!(stderr.contains("wrote /dev/stdout"), "{stderr}");
+
+    // a FIFO, read by another process while the export writes it
+    let fifo = root.join("table.fifo");
+    let c_path = std::ffi::CString::new(fifo.as_os_str().as_encoded_bytes()).unwrap();
+    // SAFETY: mkfifo(3) on a NUL-terminated path this test owns
+    assert_eq!(unsafe { libc::mkfifo(c_path.as_ptr(), 0o600) }, 0);
+    let copy = root.join("from_fifo.csv");
+    let mut reader = Command::new("cat")
+        .arg(&fifo)
+        .stdout(std::fs::File::create(&copy).unwrap())
+        .spawn()
+        .unwrap();
+    let status = Command::new(whipsim)
+        .args(["export", "--format", "csv", "--out"])
+        .arg(&fifo)
+        .arg(&case)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    assert!(reader.wait().unwrap().success());
+    assert_eq!(std::fs::read_to_string(&copy).unwrap(), table);
+    assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
+
+    // a character device stays one
+    let status = Command::new(whipsim)
+        .args(["export", "--format", "parquet", "--out", "/dev/null"])
+        .arg(&case)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    assert!(std::fs::metadata("/dev/null")
+        .unwrap()
+        .file_type()
+        .is_char_device());
+
+    // a folder is refused, and left as it was
+    let folder = root.join("folder");
+    std::fs::create_dir_all(&folder).unwrap();
+    let refused = Command::new(whipsim)
+        .args(["export", "--format", "csv", "--out"])
+        .arg(&folder)
+        .arg(&case)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&refused.stderr);
+    assert!(!refused.status.success());
+    assert!(stderr.contains("it is a folder"), "{stderr}");
+    assert_eq!(std::fs::read_dir(&folder).unwrap().count(), 0);
+    std::fs::remove_dir_all(&root).ok();
+}

@@ -307,16 +307,33 @@ pub fn export_in_batches(
         Some(p) => p.to_path_buf(),
         None => mcap.with_extension(format.extension()),
     };
-    let tmp = path.with_extension(format!("{}.tmp{}", format.extension(), std::process::id()));
-    let written = match format {
-        ExportFormat::Parquet => write_parquet(&mut rows, rows_per_batch, &tmp),
-        ExportFormat::Csv => write_csv(&mut rows, &tmp),
+    // A regular file (or none yet) is written beside the target and renamed over it, so a
+    // failed or interrupted export never leaves half a table under the name. Anything else
+    // that exists — a pipe, `/dev/stdout`, a device — is written in place: renaming over it
+    // replaced it (run as root, `--out /dev/full` turned the device into a regular file).
+    let kind = std::fs::metadata(&path).ok().map(|m| m.file_type());
+    if kind.is_some_and(|k| k.is_dir()) {
+        return Err(ExportError::Write {
+            path,
+            reason: "it is a folder: give the file to write".into(),
+        });
+    }
+    let in_place = kind.is_some_and(|k| !k.is_file());
+    let target = if in_place {
+        path.clone()
+    } else {
+        path.with_extension(format!("{}.tmp{}", format.extension(), std::process::id()))
     };
-    let written = match written {
-        Ok(count) => std::fs::rename(&tmp, &path)
+    let written = match format {
+        ExportFormat::Parquet => write_parquet(&mut rows, rows_per_batch, &target),
+        ExportFormat::Csv => write_csv(&mut rows, &target),
+    };
+    let tmp = (!in_place).then_some(target);
+    let written = match (written, &tmp) {
+        (Ok(count), Some(tmp)) => std::fs::rename(tmp, &path)
             .map(|()| count)
             .map_err(|e| WriteFailure::Output(e.to_string())),
-        Err(e) => Err(e),
+        (written, _) => written,
     };
     match written {
         Ok(count) => Ok(ExportStatistics {
@@ -325,7 +342,9 @@ pub fn export_in_batches(
             columns: rows.columns().len() + 2,
         }),
         Err(failure) => {
-            std::fs::remove_file(&tmp).ok();
+            if let Some(tmp) = &tmp {
+                std::fs::remove_file(tmp).ok();
+            }
             Err(match failure {
                 WriteFailure::Input(source) => ExportError::Read { path: mcap, source },
                 WriteFailure::Output(reason) => ExportError::Write { path, reason },
@@ -436,7 +455,7 @@ where
         }
     }
     let file = writer.into_inner().map_err(|e| out(&e))?;
-    file.sync_all().map_err(|e| out(&e))?;
+    sync_if_regular(&file).map_err(|e| out(&e))?;
     Ok(count)
 }
 
@@ -483,6 +502,15 @@ where
         count += 1;
     }
     let file = w.into_inner().map_err(|e| io(e.into_error()))?;
-    file.sync_all().map_err(io)?;
+    sync_if_regular(&file).map_err(io)?;
     Ok(count)
+}
+
+/// Syncs `file` to disk when it is a regular file (a pipe or a terminal cannot be synced).
+fn sync_if_regular(file: &std::fs::File) -> std::io::Result<()> {
+    if file.metadata()?.is_file() {
+        file.sync_all()
+    } else {
+        Ok(())
+    }
 }

@@ -29,8 +29,13 @@ fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
-/// Whether `path` is an existing file that starts with the MCAP magic.
+/// Whether `path` is an existing regular file that starts with the MCAP magic. Nothing else
+/// is opened: reading a pipe or a terminal (`--out /dev/stdout`) waited for data that only
+/// this process would write, and the command hung before it wrote anything.
 fn is_mcap_archive(path: &Path) -> bool {
+    if !std::fs::metadata(path).is_ok_and(|m| m.is_file()) {
+        return false;
+    }
     let Ok(mut file) = std::fs::File::open(path) else {
         return false;
     };
