@@ -145,7 +145,7 @@ enum Command {
     /// folder, a study folder or one file) is rewritten from its readable part, up to the last
     /// complete chunk, so that the standard readers open it (MCAP summary and `rerun rrd verify`
     /// included). The damaged originals are kept as `<file>.damaged`; complete files are left
-    /// alone.
+    /// alone, and so are files a running process still writes (`in use`, exit status 1).
     Recover {
         /// A run folder (`recordings/<study>/<run-id>`), a case folder, or one file.
         path: PathBuf,
