@@ -10,7 +10,8 @@ use std::process::ExitCode;
 /// The exit statuses, as `--help` of `whipsim` and of every study binary states them.
 pub const STATUS_HELP: &str = "Exit status: 0 success; 1 a run that failed (a diverged step, a \
      case that did not complete, an unwritable recording); 2 bad input (a refused field, a \
-     config that cannot be read or parsed, a bad command line, a case refused at set-up). A \
+     config that cannot be read or parsed, a bad command line, a case refused at set-up, an \
+     archive that cannot be read). A \
      closed stdout (`whipsim run … | head`) ends quietly (status 141 from SIGPIPE).";
 
 /// Exit status of a run that failed.
@@ -19,8 +20,8 @@ pub const RUN_FAILED: u8 = 1;
 pub const BAD_INPUT: u8 = 2;
 
 /// The exit status for `error`: [`BAD_INPUT`] when its chain holds a refused field or an
-/// unreadable config (or a refused sweep file or point, or an export's unreadable
-/// recording), else [`RUN_FAILED`].
+/// unreadable config (or a refused sweep file or point, or an archive that `replay`,
+/// `export` or `compare` cannot read), else [`RUN_FAILED`].
 pub fn status_of(error: &anyhow::Error) -> u8 {
     let bad_input = error.chain().any(|cause| {
         cause.is::<InvalidField>()
@@ -35,7 +36,10 @@ pub fn status_of(error: &anyhow::Error) -> u8 {
             )
             || matches!(
                 cause.downcast_ref::<crate::recording::RecordingError>(),
-                Some(crate::recording::RecordingError::InvalidSetting(_))
+                Some(
+                    crate::recording::RecordingError::InvalidSetting(_)
+                        | crate::recording::RecordingError::Unreadable(_)
+                )
             )
             || matches!(
                 cause.downcast_ref::<crate::sweep::SweepError>(),

@@ -565,3 +565,38 @@ fn a_budget_with_an_unknown_study_is_refused_before_any_study_runs() {
     assert!(!dir.join("recordings").exists(), "nothing ran");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// An archive that cannot be read (cut off by a crash) is bad input to `replay`, `export` and
+/// `compare` alike: exit status 2, the message pointing to `recover`. Before, `export` said 2
+/// and `replay` and `compare` 1 for the same file.
+#[test]
+fn an_unreadable_archive_is_bad_input_to_replay_export_and_compare() {
+    let dir = work_dir("cut");
+    std::fs::write(dir.join("beam.toml"), beam_config(&[], "")).expect("write config");
+    let (status, stderr) = whipsim_in(
+        &dir,
+        &[
+            "run",
+            "--config",
+            "beam.toml",
+            "--record",
+            "steps",
+            "--no-plots",
+        ],
+    );
+    assert_eq!(status, Some(0), "{stderr}");
+    let case = "recordings/uniform_beam/run-0001/run";
+    let archive = dir.join(case).join("run.mcap");
+    let bytes = std::fs::read(&archive).expect("run.mcap");
+    std::fs::write(&archive, &bytes[..bytes.len() / 2]).expect("cut");
+    for args in [
+        vec!["replay", "--rrd", "out.rrd", case],
+        vec!["export", "--format", "csv", "--out", "out.csv", case],
+        vec!["compare", case, case, "--rrd", "out.rrd"],
+    ] {
+        let (status, stderr) = whipsim_in(&dir, &args);
+        assert_eq!(status, Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains("whipsim recover"), "{args:?}: {stderr}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -63,7 +63,7 @@ fn mcap_error(path: &Path, e: impl std::fmt::Display) -> RecordingError {
     } else {
         String::new()
     };
-    RecordingError::Mcap(format!("{}: {text}{hint}", path.display()))
+    RecordingError::Unreadable(format!("{}: {text}{hint}", path.display()))
 }
 
 fn io_error(path: &Path, source: std::io::Error) -> RecordingError {
@@ -112,7 +112,7 @@ impl RecordingHead {
         match Self::from_summary(path)? {
             Some(head) => Ok(head),
             // no summary yet: the writer may still be at work (a file is read once closed)
-            None if super::write_lock::is_being_written(path) => Err(RecordingError::Mcap(
+            None if super::write_lock::is_being_written(path) => Err(RecordingError::Unreadable(
                 format!("{}: {STILL_WRITTEN}", path.display()),
             )),
             None => Self::from_scan(path),

@@ -112,6 +112,11 @@ pub enum RecordingError {
     /// The MCAP file failed.
     #[error("mcap: {0}")]
     Mcap(String),
+    /// An MCAP archive given to read (`replay`, `export`, `compare`) cannot be read: cut off
+    /// by a crash, still being written, or not a whipsim archive. Bad input: the archive, not
+    /// the command, is at fault.
+    #[error("mcap: {0}")]
+    Unreadable(String),
     /// A message could not be decoded.
     #[error("{topic}: {reason}")]
     Decode {
