@@ -462,7 +462,10 @@ fn dispatch(cli: Cli) -> Result<()> {
             // a case folder stands for its run.mcap, as for export and compare
             let mcap = whipsim::recording::export::mcap_path(&mcap)?;
             whipsim::recording::check_output_file("--rrd", &rrd, &[&mcap])?;
-            let stats = whipsim::recording::replay::replay(&mcap, &rrd)?;
+            // written beside the target and moved into place once whole
+            let output = whipsim::recording::OutputFile::new("--rrd", &rrd)?;
+            let stats = whipsim::recording::replay::replay(&mcap, output.path())?;
+            output.commit()?;
             // on stderr: the .rrd itself may be going to stdout (`--rrd /dev/stdout | rerun -`)
             eprintln!("wrote {} ({stats})", rrd.display());
             Ok(())
@@ -491,7 +494,9 @@ fn dispatch(cli: Cli) -> Result<()> {
             let a = whipsim::recording::export::mcap_path(&a)?;
             let b = whipsim::recording::export::mcap_path(&b)?;
             whipsim::recording::check_output_file("--rrd", &rrd, &[&a, &b])?;
-            let comparison = whipsim::recording::compare::compare(&a, &b, Some(&rrd))?;
+            let output = whipsim::recording::OutputFile::new("--rrd", &rrd)?;
+            let comparison = whipsim::recording::compare::compare(&a, &b, Some(output.path()))?;
+            output.commit()?;
             print!("{}", comparison.table());
             println!("overlay: {}", rrd.display());
             Ok(())

@@ -367,7 +367,7 @@ fn export_writes_pipes_and_devices_in_place_and_refuses_a_folder() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&refused.stderr);
     assert!(!refused.status.success());
-    assert!(stderr.contains("it is a folder"), "{stderr}");
+    assert!(stderr.contains("is a folder"), "{stderr}");
     assert_eq!(std::fs::read_dir(&folder).unwrap().count(), 0);
     std::fs::remove_dir_all(&root).ok();
 }

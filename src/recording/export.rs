@@ -9,6 +9,7 @@
 
 use super::mcap_read::{MessageFile, RecordingHead};
 use super::message::{unique, Wire};
+use super::output_guard::OutputFile;
 use super::plan::{ChannelPlan, Rate};
 use super::replay::{RecordedPlan, RunMetadata};
 use super::RecordingError;
@@ -307,49 +308,35 @@ pub fn export_in_batches(
         Some(p) => p.to_path_buf(),
         None => mcap.with_extension(format.extension()),
     };
-    // A regular file (or none yet) is written beside the target and renamed over it, so a
-    // failed or interrupted export never leaves half a table under the name. Anything else
-    // that exists — a pipe, `/dev/stdout`, a device — is written in place: renaming over it
-    // replaced it (run as root, `--out /dev/full` turned the device into a regular file).
-    let kind = std::fs::metadata(&path).ok().map(|m| m.file_type());
-    if kind.is_some_and(|k| k.is_dir()) {
-        return Err(ExportError::Write {
-            path,
-            reason: "it is a folder: give the file to write".into(),
-        });
-    }
-    let in_place = kind.is_some_and(|k| !k.is_file());
-    let target = if in_place {
-        path.clone()
-    } else {
-        path.with_extension(format!("{}.tmp{}", format.extension(), std::process::id()))
-    };
+    // written beside the target and moved into place, or in place for a pipe or a device
+    // (run as root, renaming over `--out /dev/full` turned the device into a regular file)
+    let output = OutputFile::new("--out", &path).map_err(|e| ExportError::Write {
+        path: path.clone(),
+        reason: match e {
+            RecordingError::InvalidSetting(field) => field.reason,
+            other => other.to_string(),
+        },
+    })?;
     let written = match format {
-        ExportFormat::Parquet => write_parquet(&mut rows, rows_per_batch, &target),
-        ExportFormat::Csv => write_csv(&mut rows, &target),
+        ExportFormat::Parquet => write_parquet(&mut rows, rows_per_batch, output.path()),
+        ExportFormat::Csv => write_csv(&mut rows, output.path()),
     };
-    let tmp = (!in_place).then_some(target);
-    let written = match (written, &tmp) {
-        (Ok(count), Some(tmp)) => std::fs::rename(tmp, &path)
+    let written = written.and_then(|count| {
+        output
+            .commit()
             .map(|()| count)
-            .map_err(|e| WriteFailure::Output(e.to_string())),
-        (written, _) => written,
-    };
+            .map_err(|e| WriteFailure::Output(e.to_string()))
+    });
     match written {
         Ok(count) => Ok(ExportStatistics {
             path,
             rows: count,
             columns: rows.columns().len() + 2,
         }),
-        Err(failure) => {
-            if let Some(tmp) = &tmp {
-                std::fs::remove_file(tmp).ok();
-            }
-            Err(match failure {
-                WriteFailure::Input(source) => ExportError::Read { path: mcap, source },
-                WriteFailure::Output(reason) => ExportError::Write { path, reason },
-            })
-        }
+        Err(failure) => Err(match failure {
+            WriteFailure::Input(source) => ExportError::Read { path: mcap, source },
+            WriteFailure::Output(reason) => ExportError::Write { path, reason },
+        }),
     }
 }
 

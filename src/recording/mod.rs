@@ -69,7 +69,7 @@ pub use context::{
 pub use interrupt::install_interrupt_handler;
 pub use mcap_sink::{time_to_nanos, McapSink, McapStatistics};
 pub use memory_sink::{ChannelHistory, MemorySink};
-pub use output_guard::check_output_file;
+pub use output_guard::{check_output_file, OutputFile};
 pub use plan::{Channel, ChannelKey, ChannelPlan, Group, Rate, StateQuantity};
 pub use progress::ProgressObserver;
 pub use recorder::{Recorder, RecordingStatistics};

@@ -75,9 +75,73 @@ pub fn check_output_file(
     Ok(())
 }
 
+/// An output file written whole or not at all. A regular file (or none yet) is written as a
+/// temporary file beside it, `.<name>.partial-<pid>`, and moved into place by
+/// [`OutputFile::commit`]: a failed or interrupted command never leaves half a table or half
+/// a `.rrd` under the name. A pipe, a FIFO or a device (`/dev/stdout`) is written in place:
+/// renaming over it would replace it. Dropped without a commit, the temporary file is removed.
+#[derive(Debug)]
+pub struct OutputFile {
+    target: std::path::PathBuf,
+    temporary: Option<std::path::PathBuf>,
+}
+
+impl OutputFile {
+    /// The output `target`, given by the command-line option `option`; a folder is refused
+    /// (bad input, naming the option).
+    pub fn new(option: &str, target: &Path) -> Result<Self, RecordingError> {
+        let kind = std::fs::metadata(target).ok().map(|m| m.file_type());
+        if kind.is_some_and(|k| k.is_dir()) {
+            return Err(RecordingError::InvalidSetting(InvalidField::new(
+                option,
+                target.display().to_string(),
+                "is a folder: give the file to write",
+            )));
+        }
+        let temporary = kind.is_none_or(|k| k.is_file()).then(|| {
+            let name = target
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            target.with_file_name(format!(".{name}.partial-{}", std::process::id()))
+        });
+        Ok(Self {
+            target: target.to_path_buf(),
+            temporary,
+        })
+    }
+
+    /// Where the command writes.
+    pub fn path(&self) -> &Path {
+        self.temporary.as_deref().unwrap_or(&self.target)
+    }
+
+    /// Moves the written file into place (nothing to do for a pipe or a device).
+    pub fn commit(mut self) -> Result<(), RecordingError> {
+        match self.temporary.take() {
+            Some(temporary) => std::fs::rename(&temporary, &self.target).map_err(|source| {
+                let _ = std::fs::remove_file(&temporary);
+                RecordingError::Io {
+                    path: self.target.clone(),
+                    source,
+                }
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
+impl Drop for OutputFile {
+    fn drop(&mut self) {
+        if let Some(temporary) = &self.temporary {
+            let _ = std::fs::remove_file(temporary);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::check_output_file;
+    use super::{check_output_file, OutputFile};
 
     #[test]
     fn the_input_itself_a_link_to_it_and_another_archive_are_refused_and_a_new_file_is_not() {
@@ -99,5 +163,43 @@ mod tests {
         check_output_file("--out", &text, &[&input]).expect("an old table may be replaced");
         check_output_file("--out", &dir.join("new.rrd"), &[&input]).expect("a new file");
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn an_output_file_appears_whole_at_its_commit_and_a_pipe_or_device_is_written_in_place() {
+        let dir = std::env::temp_dir().join(format!("whipsim-output-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let target = dir.join("out.rrd");
+        std::fs::write(&target, b"old").unwrap();
+        // written beside it; the old file stays until the commit
+        let output = OutputFile::new("--rrd", &target).unwrap();
+        assert_ne!(output.path(), target.as_path());
+        assert_eq!(output.path().parent(), target.parent());
+        std::fs::write(output.path(), b"new").unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"old");
+        output.commit().unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"new");
+        // dropped without a commit (a command that failed): nothing is left, the target as it was
+        let output = OutputFile::new("--rrd", &target).unwrap();
+        let partial = output.path().to_path_buf();
+        std::fs::write(&partial, b"half").unwrap();
+        drop(output);
+        assert!(!partial.exists());
+        assert_eq!(std::fs::read(&target).unwrap(), b"new");
+        assert_eq!(
+            std::fs::read_dir(&dir).unwrap().count(),
+            1,
+            "only the target"
+        );
+        // a device is written in place; a folder is refused
+        let device = std::path::Path::new("/dev/null");
+        assert_eq!(OutputFile::new("--out", device).unwrap().path(), device);
+        let refused = OutputFile::new("--out", &dir).unwrap_err().to_string();
+        assert!(
+            refused.contains("--out") && refused.contains("is a folder"),
+            "{refused}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
