@@ -49,6 +49,22 @@ fn work_dir(name: &str) -> PathBuf {
     dir
 }
 
+/// `whipsim run --config beam.toml --record LEVEL --no-plots` in `dir`, which must succeed.
+fn record_beam(dir: &std::path::Path, level: &str) {
+    let (status, stderr) = whipsim_in(
+        dir,
+        &[
+            "run",
+            "--config",
+            "beam.toml",
+            "--record",
+            level,
+            "--no-plots",
+        ],
+    );
+    assert_eq!(status, Some(0), "{stderr}");
+}
+
 /// `whipsim ARGS` in `dir`: its exit status and standard error.
 fn whipsim_in(dir: &std::path::Path, args: &[&str]) -> (Option<i32>, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_whipsim"))
@@ -255,18 +271,7 @@ fn replay_export_and_compare_refuse_to_write_over_an_archive() {
     .replace("duration_s = 2.0", "duration_s = 0.005");
     std::fs::write(dir.join("beam.toml"), config).expect("write config");
     for _ in 0..2 {
-        let (status, stderr) = whipsim_in(
-            &dir,
-            &[
-                "run",
-                "--config",
-                "beam.toml",
-                "--record",
-                "summary",
-                "--no-plots",
-            ],
-        );
-        assert_eq!(status, Some(0), "{stderr}");
+        record_beam(&dir, "summary");
     }
     let case = "recordings/uniform_beam/run-0001/run";
     let archive = dir.join(case).join("run.mcap");
@@ -573,18 +578,7 @@ fn a_budget_with_an_unknown_study_is_refused_before_any_study_runs() {
 fn an_unreadable_archive_is_bad_input_to_replay_export_and_compare() {
     let dir = work_dir("cut");
     std::fs::write(dir.join("beam.toml"), beam_config(&[], "")).expect("write config");
-    let (status, stderr) = whipsim_in(
-        &dir,
-        &[
-            "run",
-            "--config",
-            "beam.toml",
-            "--record",
-            "steps",
-            "--no-plots",
-        ],
-    );
-    assert_eq!(status, Some(0), "{stderr}");
+    record_beam(&dir, "steps");
     let case = "recordings/uniform_beam/run-0001/run";
     let archive = dir.join(case).join("run.mcap");
     let bytes = std::fs::read(&archive).expect("run.mcap");
