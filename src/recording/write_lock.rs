@@ -9,7 +9,9 @@
 //!
 //! Advisory locks bind only programs that ask for them; a file system without `flock` (some
 //! network mounts) makes both calls no-ops: writing goes on unmarked, and a file is never
-//! reported as being written.
+//! reported as being written. Both calls are non-blocking (`LOCK_NB`); on NFSv3, where the
+//! client forwards `flock` to the server's lock daemon, an unreachable daemon could still
+//! delay them (not seen here: this project's cluster test runs on a local disk).
 
 use std::fs::File;
 use std::path::Path;
