@@ -64,8 +64,9 @@ pub(crate) fn hold(path: &Path) -> Hold {
     Hold::Held { _file: file }
 }
 
-/// Whether a running process holds the mark a writer takes on its open file (module docs) on the file at `path`
-/// (false when the file cannot be opened, or the file system has no `flock`).
+/// Whether a running process holds, on the file at `path`, the mark a writer takes on its
+/// open file (module docs); false when the file cannot be opened, or the file system has no
+/// `flock`.
 pub fn is_being_written(path: &Path) -> bool {
     #[cfg(unix)]
     {
