@@ -49,6 +49,22 @@ fn work_dir(name: &str) -> PathBuf {
     dir
 }
 
+/// `whipsim run --config study.toml --record summary --jobs 1` in `dir`: status and stderr.
+fn run_study_toml(dir: &std::path::Path) -> (Option<i32>, String) {
+    whipsim_in(
+        dir,
+        &[
+            "run",
+            "--config",
+            "study.toml",
+            "--record",
+            "summary",
+            "--jobs",
+            "1",
+        ],
+    )
+}
+
 /// `whipsim run --config beam.toml --record LEVEL --no-plots` in `dir`, which must succeed.
 fn record_beam(dir: &std::path::Path, level: &str) {
     let (status, stderr) = whipsim_in(
@@ -82,18 +98,7 @@ fn whipsim_in(dir: &std::path::Path, args: &[&str]) -> (Option<i32>, String) {
 fn a_case_refused_for_bad_input_stops_the_study_before_anything_runs_or_is_written() {
     let dir = work_dir("bad-input");
     std::fs::write(dir.join("study.toml"), STUDY).expect("write study");
-    let (status, stderr) = whipsim_in(
-        &dir,
-        &[
-            "run",
-            "--config",
-            "study.toml",
-            "--record",
-            "summary",
-            "--jobs",
-            "1",
-        ],
-    );
+    let (status, stderr) = run_study_toml(&dir);
     assert_eq!(status, Some(2), "stderr: {stderr}");
     assert!(
         stderr.contains("case `too_large`") && stderr.contains("case[1].set.hull"),
@@ -426,18 +431,7 @@ fn a_study_case_with_a_refused_bubble_stops_the_study_before_any_case_runs() {
             .replace("[[impulse]]", "[[base.impulse]]")
     );
     std::fs::write(dir.join("study.toml"), study).expect("write study");
-    let (status, stderr) = whipsim_in(
-        &dir,
-        &[
-            "run",
-            "--config",
-            "study.toml",
-            "--record",
-            "summary",
-            "--jobs",
-            "1",
-        ],
-    );
+    let (status, stderr) = run_study_toml(&dir);
     assert_eq!(status, Some(2), "{stderr}");
     assert!(
         stderr.contains("case `charge_in_hull`")

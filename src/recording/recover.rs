@@ -21,11 +21,16 @@ use super::schema;
 use super::RecordingError;
 use mcap::records::{MessageHeader, Metadata, Record};
 use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
-use rerun::external::re_log_encoding::{CrateVersion, DecoderApp, Encoder, EncodingOptions};
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::{BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
+
+mod rrd;
+mod step_tracker;
+
+pub use rrd::recover_rrd;
+use step_tracker::StepTracker;
 
 /// What recovery did to one file.
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
@@ -77,6 +82,29 @@ pub struct RecoveredFile {
     /// channels written, the rest lost with the open chunk); 0 when the file ends at a step's
     /// end. An export shows that step as a last row with empty cells.
     pub unfinished_step_messages: u64,
+}
+
+impl RecoveredFile {
+    /// What was done to `path` when no step is known (an `.rrd`, a file left alone, a file
+    /// that could not be recovered).
+    fn without_steps(
+        path: &Path,
+        action: RecoveryAction,
+        messages: u64,
+        bytes_before: u64,
+        bytes_after: u64,
+    ) -> Self {
+        Self {
+            path: path.to_path_buf(),
+            action,
+            messages,
+            bytes_before,
+            bytes_after,
+            last_step: None,
+            last_time_s: None,
+            unfinished_step_messages: 0,
+        }
+    }
 }
 
 /// Longest record (or decompressed chunk) the salvage reads, bytes, unless the file is longer.
@@ -138,17 +166,12 @@ pub fn recover(path: &Path) -> Result<Vec<RecoveredFile>, RecordingError> {
     let done: Vec<RecoveredFile> = files
         .iter()
         .map(|file| {
-            recover_file(file).unwrap_or_else(|e| RecoveredFile {
-                path: file.clone(),
-                action: RecoveryAction::Unrecoverable {
+            recover_file(file).unwrap_or_else(|e| {
+                let action = RecoveryAction::Unrecoverable {
                     reason: with_space_hint(e.to_string()),
-                },
-                messages: 0,
-                bytes_before: file_size(file),
-                bytes_after: file_size(file),
-                last_step: None,
-                last_time_s: None,
-                unfinished_step_messages: 0,
+                };
+                let bytes = file_size(file);
+                RecoveredFile::without_steps(file, action, 0, bytes, bytes)
             })
         })
         .collect();
@@ -162,16 +185,13 @@ fn recover_file(path: &Path) -> Result<RecoveredFile, RecordingError> {
     let held = super::write_lock::hold(path);
     if matches!(held, super::write_lock::Hold::InUse) {
         let bytes = file_size(path);
-        return Ok(RecoveredFile {
-            path: path.to_path_buf(),
-            action: RecoveryAction::InUse,
-            messages: 0,
-            bytes_before: bytes,
-            bytes_after: bytes,
-            last_step: None,
-            last_time_s: None,
-            unfinished_step_messages: 0,
-        });
+        return Ok(RecoveredFile::without_steps(
+            path,
+            RecoveryAction::InUse,
+            0,
+            bytes,
+            bytes,
+        ));
     }
     let _held = held;
     match path.extension().and_then(|e| e.to_str()) {
@@ -265,54 +285,6 @@ struct McapSalvage {
     run_end_channel: Option<u16>,
 }
 
-/// Which recorded step is the last whole one in a salvaged file. A recording writes each
-/// step's messages together, all with the step's simulated time as log time, its last one on
-/// the same channel every step. So a step is complete once a message of a later time follows
-/// it, and the file's final step is complete if its last message is on the channel that ended
-/// the step before it; otherwise the crash cut it short (the open chunk held the rest).
-#[derive(Debug, Default)]
-struct StepTracker {
-    /// (log time, `/energy` sequence if seen, messages, channel of the last message).
-    current: Option<(u64, Option<u64>, u64, u16)>,
-    /// The last step known complete: (log time, `/energy` sequence if seen, last channel).
-    complete: Option<(u64, Option<u64>, u16)>,
-}
-
-impl StepTracker {
-    /// One message, in file order; `energy`: whether it is on `/energy` (its sequence is the
-    /// step).
-    fn message(&mut self, log_time: u64, channel: u16, sequence: u32, energy: bool) {
-        let step = energy.then_some(u64::from(sequence));
-        match &mut self.current {
-            Some((time, current_step, count, last)) if log_time <= *time => {
-                *count += 1;
-                *last = channel;
-                if step.is_some() {
-                    *current_step = step;
-                }
-            }
-            _ => {
-                if let Some((time, step, _, last)) = self.current {
-                    self.complete = Some((time, step, last));
-                }
-                self.current = Some((log_time, step, 1, channel));
-            }
-        }
-    }
-
-    /// (the last complete step's log time and step, messages after it).
-    fn finish(&self) -> (Option<(u64, Option<u64>)>, u64) {
-        match (self.current, self.complete) {
-            (None, _) => (None, 0),
-            (Some((time, step, _, last)), Some((_, _, ended))) if last == ended => {
-                (Some((time, step)), 0)
-            }
-            (Some((time, step, _, _)), None) => (Some((time, step)), 0),
-            (Some((_, _, count, _)), Some((time, step, _))) => (Some((time, step)), count),
-        }
-    }
-}
-
 // The first eight bytes of every MCAP file (the `mcap` crate's).
 use mcap::MAGIC as MCAP_MAGIC;
 
@@ -353,16 +325,13 @@ pub fn recover_mcap(path: &Path) -> Result<RecoveredFile, RecordingError> {
         None
     };
     if let Some(messages) = complete {
-        return Ok(RecoveredFile {
-            path: path.to_path_buf(),
-            action: RecoveryAction::AlreadyComplete,
+        return Ok(RecoveredFile::without_steps(
+            path,
+            RecoveryAction::AlreadyComplete,
             messages,
             bytes_before,
-            bytes_after: bytes_before,
-            last_step: None,
-            last_time_s: None,
-            unfinished_step_messages: 0,
-        });
+            bytes_before,
+        ));
     }
     let temporary = temporary_beside(path);
     let result = salvage_mcap(path, bytes_before, &temporary);
@@ -668,91 +637,6 @@ fn write_recovery_end<W: std::io::Write + std::io::Seek>(
         .map_err(out)
 }
 
-/// Recovers one `.rrd` file (see the [module documentation](self)).
-pub fn recover_rrd(path: &Path) -> Result<RecoveredFile, RecordingError> {
-    let bytes_before = file_size(path);
-    let source = File::open(path).map_err(|e| io_error(path, e))?;
-    let temporary = temporary_beside(path);
-    let result = (|| {
-        let target = File::create(&temporary).map_err(|e| io_error(&temporary, e))?;
-        let mut encoder = Encoder::new_eager(
-            CrateVersion::LOCAL,
-            EncodingOptions::PROTOBUF_COMPRESSED,
-            BufWriter::with_capacity(1 << 20, target),
-        )
-        .map_err(|e| RecordingError::Rerun(format!("{}: {e}", temporary.display())))?;
-        let mut decoder = DecoderApp::decode_lazy(BufReader::with_capacity(1 << 20, source));
-        let mut messages = 0u64;
-        let mut stopped = "the end of the file".to_string();
-        let mut clean = true;
-        for message in decoder.by_ref() {
-            match message {
-                Ok(message) => {
-                    encoder.append(&message).map_err(|e| {
-                        RecordingError::Rerun(format!("{}: {e}", temporary.display()))
-                    })?;
-                    messages += 1;
-                }
-                Err(e) => {
-                    stopped = format!("an unreadable message: {e}");
-                    clean = false;
-                    break;
-                }
-            }
-        }
-        let has_footer = decoder.rrd_manifests().is_ok_and(|m| !m.is_empty());
-        encoder
-            .finish()
-            .map_err(|e| RecordingError::Rerun(format!("{}: {e}", temporary.display())))?;
-        let inner = encoder
-            .into_inner()
-            .map_err(|e| RecordingError::Rerun(format!("{}: {e}", temporary.display())))?;
-        let file = inner
-            .into_inner()
-            .map_err(|e| io_error(&temporary, e.into_error()))?;
-        file.sync_all().map_err(|e| io_error(&temporary, e))?;
-        Ok::<_, RecordingError>((messages, stopped, clean && has_footer))
-    })();
-    let (messages, stopped, complete) = match result {
-        Ok(r) => r,
-        Err(e) => {
-            let _ = std::fs::remove_file(&temporary);
-            return Err(e);
-        }
-    };
-    if complete {
-        let _ = std::fs::remove_file(&temporary);
-        return Ok(RecoveredFile {
-            path: path.to_path_buf(),
-            action: RecoveryAction::AlreadyComplete,
-            messages,
-            bytes_before,
-            bytes_after: bytes_before,
-            last_step: None,
-            last_time_s: None,
-            unfinished_step_messages: 0,
-        });
-    }
-    if messages == 0 {
-        let _ = std::fs::remove_file(&temporary);
-        return Err(RecordingError::Rerun(format!(
-            "{}: no readable Rerun message ({stopped})",
-            path.display()
-        )));
-    }
-    let damaged = swap_in(path, &temporary)?;
-    Ok(RecoveredFile {
-        path: path.to_path_buf(),
-        action: RecoveryAction::Repaired { damaged, stopped },
-        messages,
-        bytes_before,
-        bytes_after: file_size(path),
-        last_step: None,
-        last_time_s: None,
-        unfinished_step_messages: 0,
-    })
-}
-
 /// A case folder whose run was killed has no `summary.json`: write one saying so (the
 /// recorder writes it when it closes the files).
 fn write_missing_summaries(done: &[RecoveredFile]) -> Result<(), RecordingError> {
@@ -784,62 +668,4 @@ fn write_missing_summaries(done: &[RecoveredFile]) -> Result<(), RecordingError>
         super::run_dir::write_json_atomically(&summary, &value)?;
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::StepTracker;
-
-    /// Steps of three channels (1, 2 = `/energy`, 3), step k at time 10k, the last `kept` of
-    /// the last step's messages kept.
-    fn tracker(steps: u32, kept_of_last: usize) -> StepTracker {
-        let mut t = StepTracker::default();
-        for step in 0..steps {
-            let channels: &[u16] = if step + 1 == steps {
-                &[1, 2, 3][..kept_of_last]
-            } else {
-                &[1, 2, 3]
-            };
-            for &c in channels {
-                t.message(u64::from(step) * 10, c, step, c == 2);
-            }
-        }
-        t
-    }
-
-    #[test]
-    fn a_file_ending_at_a_step_end_has_no_unfinished_step() {
-        assert_eq!(tracker(5, 3).finish(), (Some((40, Some(4))), 0));
-        assert_eq!(tracker(1, 3).finish(), (Some((0, Some(0))), 0));
-    }
-
-    #[test]
-    fn a_step_cut_short_is_not_counted_whole_whether_or_not_its_energy_was_kept() {
-        // cut after channel 1: the energy of step 4 was lost
-        assert_eq!(tracker(5, 1).finish(), (Some((30, Some(3))), 1));
-        // cut after the energy: step 4's energy is there, the step is still not whole
-        assert_eq!(tracker(5, 2).finish(), (Some((30, Some(3))), 2));
-    }
-
-    #[test]
-    fn per_iteration_messages_of_a_step_share_its_time() {
-        // a step's Newton iterations (channel 9, any count) before its per-step channels
-        let mut t = StepTracker::default();
-        for (step, iterations) in [(0u32, 3), (1, 5), (2, 2)] {
-            for i in 0..iterations {
-                t.message(u64::from(step), 9, 100 * step + i, false);
-            }
-            for c in [1u16, 2, 3] {
-                t.message(u64::from(step), c, step, c == 2);
-            }
-        }
-        assert_eq!(t.finish(), (Some((2, Some(2))), 0));
-        t.message(3, 9, 300, false);
-        assert_eq!(t.finish(), (Some((2, Some(2))), 1));
-    }
-
-    #[test]
-    fn nothing_read_is_no_step() {
-        assert_eq!(StepTracker::default().finish(), (None, 0));
-    }
 }

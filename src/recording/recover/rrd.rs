@@ -1,0 +1,85 @@
+//! The recovery of a `.rrd` file: every readable Rerun message re-encoded into a new file
+//! that ends with its footer.
+
+use super::*;
+use rerun::external::re_log_encoding::{CrateVersion, DecoderApp, Encoder, EncodingOptions};
+use std::io::{BufReader, BufWriter};
+
+/// Recovers one `.rrd` file (see the [module documentation](super)).
+pub fn recover_rrd(path: &Path) -> Result<RecoveredFile, RecordingError> {
+    let bytes_before = file_size(path);
+    let source = File::open(path).map_err(|e| io_error(path, e))?;
+    let temporary = temporary_beside(path);
+    let result = (|| {
+        let target = File::create(&temporary).map_err(|e| io_error(&temporary, e))?;
+        let mut encoder = Encoder::new_eager(
+            CrateVersion::LOCAL,
+            EncodingOptions::PROTOBUF_COMPRESSED,
+            BufWriter::with_capacity(1 << 20, target),
+        )
+        .map_err(|e| RecordingError::Rerun(format!("{}: {e}", temporary.display())))?;
+        let mut decoder = DecoderApp::decode_lazy(BufReader::with_capacity(1 << 20, source));
+        let mut messages = 0u64;
+        let mut stopped = "the end of the file".to_string();
+        let mut clean = true;
+        for message in decoder.by_ref() {
+            match message {
+                Ok(message) => {
+                    encoder.append(&message).map_err(|e| {
+                        RecordingError::Rerun(format!("{}: {e}", temporary.display()))
+                    })?;
+                    messages += 1;
+                }
+                Err(e) => {
+                    stopped = format!("an unreadable message: {e}");
+                    clean = false;
+                    break;
+                }
+            }
+        }
+        let has_footer = decoder.rrd_manifests().is_ok_and(|m| !m.is_empty());
+        encoder
+            .finish()
+            .map_err(|e| RecordingError::Rerun(format!("{}: {e}", temporary.display())))?;
+        let inner = encoder
+            .into_inner()
+            .map_err(|e| RecordingError::Rerun(format!("{}: {e}", temporary.display())))?;
+        let file = inner
+            .into_inner()
+            .map_err(|e| io_error(&temporary, e.into_error()))?;
+        file.sync_all().map_err(|e| io_error(&temporary, e))?;
+        Ok::<_, RecordingError>((messages, stopped, clean && has_footer))
+    })();
+    let (messages, stopped, complete) = match result {
+        Ok(r) => r,
+        Err(e) => {
+            let _ = std::fs::remove_file(&temporary);
+            return Err(e);
+        }
+    };
+    if complete {
+        let _ = std::fs::remove_file(&temporary);
+        return Ok(RecoveredFile::without_steps(
+            path,
+            RecoveryAction::AlreadyComplete,
+            messages,
+            bytes_before,
+            bytes_before,
+        ));
+    }
+    if messages == 0 {
+        let _ = std::fs::remove_file(&temporary);
+        return Err(RecordingError::Rerun(format!(
+            "{}: no readable Rerun message ({stopped})",
+            path.display()
+        )));
+    }
+    let damaged = swap_in(path, &temporary)?;
+    Ok(RecoveredFile::without_steps(
+        path,
+        RecoveryAction::Repaired { damaged, stopped },
+        messages,
+        bytes_before,
+        file_size(path),
+    ))
+}
