@@ -441,6 +441,19 @@ impl RunConfig {
             crate::error::require_finite(&format!("impulse[{i}].peak_force_n"), p.peak_force_n)?;
             require_positive(&format!("impulse[{i}].duration_s"), p.duration_s)?;
             require_non_negative(&format!("impulse[{i}].start_s"), p.start_s)?;
+            after_the_end(
+                &format!("impulse[{i}].start_s"),
+                p.start_s,
+                self.solver.duration_s,
+            )?;
+        }
+        if let Some(b) = &self.bubble {
+            crate::error::require_finite("bubble.detonation_time_s", b.detonation_time_s)?;
+            after_the_end(
+                "bubble.detonation_time_s",
+                b.detonation_time_s,
+                self.solver.duration_s,
+            )?;
         }
         if self.name.chars().count() > 100 {
             return Err(InvalidField::new(
@@ -453,4 +466,21 @@ impl RunConfig {
         crate::preflight::ranges::check_loads(self)?;
         Ok(())
     }
+}
+
+/// Refuses a load that starts at `start_s` ≥ the run's `duration_s` (s): it would never act, and
+/// the run would finish with every response at zero.
+fn after_the_end(path: &str, start_s: f64, duration_s: f64) -> Result<(), InvalidField> {
+    if start_s >= duration_s {
+        return Err(InvalidField::new(
+            path,
+            crate::error::number(start_s),
+            format!(
+                "the load starts at or after the run's end (solver.duration_s = {} s), so it \
+                 would never act",
+                crate::error::number(duration_s)
+            ),
+        ));
+    }
+    Ok(())
 }

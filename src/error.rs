@@ -148,6 +148,32 @@ pub fn require_non_negative(path: &str, value: f64) -> Result<f64, InvalidField>
     Ok(value)
 }
 
+/// Checks that `value` is a damping ratio of an oscillating mode: finite, ≥ 0 and < 1
+/// (a fraction of critical damping: 0.015 is 1.5 %); returns it. A ratio of 1 or more damps
+/// the mode critically or beyond, so it no longer vibrates: in a config that is nearly always a
+/// percentage written where the fraction belongs (1.5 for 1.5 %). `alternative` is appended to
+/// the reason (how to model a heavily damped part where there is a way), or empty.
+pub fn require_damping_ratio(
+    path: &str,
+    value: f64,
+    alternative: &str,
+) -> Result<f64, InvalidField> {
+    require_non_negative(path, value)?;
+    if value >= 1.0 {
+        return Err(InvalidField::new(
+            path,
+            number(value),
+            format!(
+                "a damping ratio is a fraction of critical (0.015 = 1.5 %), so it must be below \
+                 1: {} is {} % of critical, a mode that no longer vibrates{alternative}",
+                number(value),
+                number(100.0 * value)
+            ),
+        ));
+    }
+    Ok(value)
+}
+
 /// A refused number as written in messages: as Rust prints it, but in exponent form past
 /// 1e16 and below 1e-16 (`1e300`, not three hundred digits).
 pub fn number(value: f64) -> String {

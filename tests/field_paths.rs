@@ -115,6 +115,47 @@ fn every_module_names_the_full_path() {
             "hydro.added_mass.coefficient",
             "1e200",
         ),
+        // a percentage written where the fraction belongs: ζ = 1.5 meant 1.5 % and ran, as
+        // 150 % of critical, to the end (so did η = 5 and a mount's ζ = 2)
+        (
+            "name = \"wet\"",
+            "name = \"wet\"\ndamping = [{ kind = \"modal\", zeta = 1.5 }]",
+            "damping[0].zeta",
+            "1.5",
+        ),
+        (
+            "name = \"wet\"",
+            "name = \"wet\"\ndamping = [{ kind = \"rayleigh\", zeta = 1.0 }]",
+            "damping[0].zeta",
+            "1",
+        ),
+        (
+            "name = \"wet\"",
+            "name = \"wet\"\ndamping = [{ kind = \"hysteretic\", loss_factor = 5.0 }]",
+            "damping[0].loss_factor",
+            "5",
+        ),
+        (
+            "frequency_hz = 8.0",
+            "frequency_hz = 8.0\ndamping_ratio = 2.0",
+            "internal.sprung_masses[0].damping_ratio",
+            "2",
+        ),
+        // a load that starts after the run's end (10 ms) never acts: the run finished with
+        // every response at zero
+        (
+            "x_m = 35.0",
+            "x_m = 35.0\ndetonation_time_s = 0.5",
+            "bubble.detonation_time_s",
+            "0.5",
+        ),
+        (
+            "frequency_hz = 8.0",
+            "frequency_hz = 8.0\n[[impulse]]\nnode = 3\ndof = \"w\"\npeak_force_n = 1.0e6\n\
+             duration_s = 0.001\nstart_s = 0.01",
+            "impulse[0].start_s",
+            "0.01",
+        ),
         // a charge 1 m below the axis of a 7 m hull is inside it
         (
             "depth_m = 75.0",

@@ -19,7 +19,7 @@
 use super::{
     CoulombFriction, FrictionJoint, ModalDamping, RayleighDamping, StiffnessProportionalDamping,
 };
-use crate::error::{require_non_negative, require_positive, ConfigError};
+use crate::error::{require_damping_ratio, require_non_negative, require_positive, ConfigError};
 use crate::force::ForceModel;
 use crate::hull::Hull;
 use crate::modal::{ModalAnalysis, Mode, ModeKind};
@@ -201,7 +201,7 @@ pub enum DampingConfig {
         /// β_R, s.
         #[serde(default)]
         beta_s: Option<f64>,
-        /// Target damping ratio at `mode`, dimensionless.
+        /// Target damping ratio at `mode`, a fraction of critical in [0, 1) (0.015 = 1.5 %).
         #[serde(default)]
         zeta: Option<f64>,
         /// Mode at which `zeta` holds: `vertical_2node` (dry) or `wet:vertical_2node` (the wet
@@ -211,7 +211,7 @@ pub enum DampingConfig {
     },
     /// `C = αM + β_R K` with ratio `zeta` at two modes (defaults vertical 2- and 3-node).
     Rayleigh {
-        /// Damping ratio at both anchor modes.
+        /// Damping ratio at both anchor modes, a fraction of critical in [0, 1).
         zeta: f64,
         /// First anchor (`wet:` prefix for the wet hull's mode). Default `vertical_2node` (dry).
         #[serde(default = "default_vertical_2node")]
@@ -222,7 +222,7 @@ pub enum DampingConfig {
     },
     /// Modal damping of the flexible modes up to `max_frequency_hz` (default 100 Hz).
     Modal {
-        /// Damping ratio of every damped mode.
+        /// Damping ratio of every damped mode, a fraction of critical in [0, 1).
         zeta: f64,
         /// Highest damped frequency, Hz. Default 100.
         #[serde(default = "default_max_modal_frequency")]
@@ -231,7 +231,7 @@ pub enum DampingConfig {
     /// Hysteretic material damping: loss factor η at a reference frequency (default: the dry
     /// vertical 2-node frequency).
     Hysteretic {
-        /// Loss factor η, dimensionless (ζ = η/2 at the reference frequency).
+        /// Loss factor η, dimensionless, in [0, 2) (ζ = η/2 at the reference frequency).
         loss_factor: f64,
         /// Reference frequency, Hz. Default: the dry vertical 2-node frequency.
         #[serde(default)]
@@ -267,7 +267,7 @@ impl DampingConfig {
                     require_non_negative(&format!("{field}.beta_s"), *b)?;
                 }
                 (None, Some(z)) => {
-                    require_non_negative(&format!("{field}.zeta"), *z)?;
+                    require_damping_ratio(&format!("{field}.zeta"), *z, "")?;
                 }
                 _ => {
                     return Err(ConfigError::invalid(
@@ -282,7 +282,7 @@ impl DampingConfig {
                 mode_a,
                 mode_b,
             } => {
-                require_non_negative(&format!("{field}.zeta"), *zeta)?;
+                require_damping_ratio(&format!("{field}.zeta"), *zeta, "")?;
                 if mode_a == mode_b {
                     return Err(ConfigError::invalid(
                         format!("{field}.mode_b"),
@@ -295,7 +295,7 @@ impl DampingConfig {
                 zeta,
                 max_frequency_hz,
             } => {
-                require_non_negative(&format!("{field}.zeta"), *zeta)?;
+                require_damping_ratio(&format!("{field}.zeta"), *zeta, "")?;
                 require_positive(&format!("{field}.max_frequency_hz"), *max_frequency_hz)?;
             }
             DampingConfig::Hysteretic {
@@ -303,6 +303,20 @@ impl DampingConfig {
                 reference_frequency_hz,
             } => {
                 require_non_negative(&format!("{field}.loss_factor"), *loss_factor)?;
+                // η = 2ζ at the reference frequency: η ≥ 2 is a critically damped 2-node mode
+                if *loss_factor >= 2.0 {
+                    return Err(ConfigError::invalid(
+                        format!("{field}.loss_factor"),
+                        crate::error::number(*loss_factor),
+                        format!(
+                            "a loss factor is a fraction (0.03 = 3 %) and η = 2ζ at the reference \
+                             frequency, so it must be below 2: {} is ζ = {} % of critical, a mode \
+                             that no longer vibrates",
+                            crate::error::number(*loss_factor),
+                            crate::error::number(50.0 * loss_factor)
+                        ),
+                    ));
+                }
                 if let Some(f) = reference_frequency_hz {
                     require_positive(&format!("{field}.reference_frequency_hz"), *f)?;
                 }

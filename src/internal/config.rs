@@ -40,6 +40,7 @@ use super::{
     TunedAbsorberDesign,
 };
 use crate::dof::DOFS_PER_NODE;
+use crate::error::require_damping_ratio;
 
 /// All internal devices of a run.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -262,6 +263,9 @@ fn point(
     Attachment::hull_point(node, hull.node_count, direction, arm_m)
 }
 
+/// What a refused mount damping ratio adds: the way to give a mount damped past critical.
+const OVERDAMPED_MOUNT: &str = "; an overdamped mount is given as `damping_n_s_per_m`";
+
 impl SprungMassConfig {
     /// The device. Refused: both or neither of `frequency_hz` / `stiffness_n_per_m`, both
     /// damping fields, and whatever [`SprungMass`] and [`Attachment::hull_point`] refuse.
@@ -278,7 +282,7 @@ impl SprungMassConfig {
         let mass = match (self.frequency_hz, self.stiffness_n_per_m) {
             (Some(f), None) => {
                 let zeta = match (self.damping_ratio, self.damping_n_s_per_m) {
-                    (Some(z), _) => z,
+                    (Some(z), _) => require_damping_ratio("damping_ratio", z, OVERDAMPED_MOUNT)?,
                     (None, Some(c)) => {
                         require_non_negative("damping_n_s_per_m", c)?;
                         c / (2.0 * self.mass_kg * 2.0 * std::f64::consts::PI * f)
@@ -290,7 +294,7 @@ impl SprungMassConfig {
             (None, Some(k)) => {
                 let c = match (self.damping_ratio, self.damping_n_s_per_m) {
                     (Some(z), _) => {
-                        require_non_negative("damping_ratio", z)?;
+                        require_damping_ratio("damping_ratio", z, OVERDAMPED_MOUNT)?;
                         2.0 * z * (k * self.mass_kg).abs().sqrt()
                     }
                     (None, Some(c)) => c,
@@ -374,7 +378,7 @@ impl AbsorberConfig {
             design.stiffness_n_per_m = self.mass_kg * (f * big_omega).powi(2);
         }
         if let Some(z) = self.den_hartog_damping_ratio {
-            require_non_negative("den_hartog_damping_ratio", z)?;
+            require_damping_ratio("den_hartog_damping_ratio", z, "")?;
             design.den_hartog_damping_ratio = z;
             design.damping_n_s_per_m = 2.0 * z * self.mass_kg * big_omega;
         }

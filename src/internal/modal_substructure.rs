@@ -9,10 +9,7 @@
 //! One substructure acts along one direction; a structure with modes along several directions
 //! is several substructures, each carrying its own residual mass only along its direction.
 
-use super::{
-    require_non_negative, require_positive, Attachment, CarriedMass, InternalDevice, InvalidField,
-    Oscillator,
-};
+use super::{require_positive, Attachment, CarriedMass, InternalDevice, InvalidField, Oscillator};
 use std::f64::consts::PI;
 
 /// One fixed-base mode of an internal structure.
@@ -71,7 +68,11 @@ impl ModalSubstructure {
         }
         for (i, m) in modes.iter().enumerate() {
             require_positive(&format!("modes[{i}].frequency_hz"), m.frequency_hz)?;
-            require_non_negative(&format!("modes[{i}].damping_ratio"), m.damping_ratio)?;
+            crate::error::require_damping_ratio(
+                &format!("modes[{i}].damping_ratio"),
+                m.damping_ratio,
+                "",
+            )?;
             require_positive(
                 &format!("modes[{i}].effective_mass_kg"),
                 m.effective_mass_kg,

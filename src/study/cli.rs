@@ -78,7 +78,11 @@ pub fn table(outcomes: &[&CaseOutcome]) -> String {
     out.push('\n');
     out.push_str(&"-".repeat(header.chars().count().max(100)));
     out.push('\n');
-    let zeta = |z: Option<f64>| z.map_or("—".to_string(), |z| format!("{:.3} %", 100.0 * z));
+    let zeta = |z: Option<f64>| {
+        z.map_or("—".to_string(), |z| {
+            format!("{:.3} %", without_negative_zero(100.0 * z, 3))
+        })
+    };
     for o in outcomes {
         let s = &o.summary;
         if let Some(f) = &s.failure {
@@ -122,8 +126,8 @@ pub fn table(outcomes: &[&CaseOutcome]) -> String {
             (s.work_input_j + s.initial_mechanical_j) / 1e3,
             s.balance_error_relative,
             s.peak_bending_moment_nm / 1e6,
-            total,
-            whipping,
+            without_negative_zero(total, 2),
+            without_negative_zero(whipping, 2),
             dissipated
         );
         if s.status != "completed" {
@@ -274,8 +278,11 @@ pub fn run_study_file(args: &StudyArgs, file: &StudyFile) -> anyhow::Result<()> 
                         "  {:<24} {:<15} ζ {:.3} % (log dec {:.3} %), f_d {:.3} Hz (eigen {:.3} Hz), window {:.3}–{:.3} s, {} peaks",
                         o.summary.name,
                         id.mode,
-                        100.0 * id.zeta_envelope.unwrap_or(f64::NAN),
-                        100.0 * id.zeta_log_decrement.unwrap_or(f64::NAN),
+                        without_negative_zero(100.0 * id.zeta_envelope.unwrap_or(f64::NAN), 3),
+                        without_negative_zero(
+                            100.0 * id.zeta_log_decrement.unwrap_or(f64::NAN),
+                            3
+                        ),
                         id.damped_frequency_hz.unwrap_or(f64::NAN),
                         id.eigen_frequency_hz,
                         a,
@@ -362,4 +369,33 @@ pub(crate) fn report_failures(ok: &[&CaseOutcome], errors: &[CaseError]) -> usiz
         }
     }
     failed
+}
+
+/// `value`, or +0 where it would print as a negative zero with `decimals` decimals: an undamped
+/// run's identified ζ of −1e-8 (round-off) reads "0.000 %", not "-0.000 %". NaN stays NaN.
+fn without_negative_zero(value: f64, decimals: i32) -> f64 {
+    if (value * 10f64.powi(decimals)).round() == 0.0 {
+        0.0
+    } else {
+        value
+    }
+}
+
+#[cfg(test)]
+mod number_tests {
+    use super::without_negative_zero;
+
+    #[test]
+    fn a_value_that_rounds_to_zero_prints_without_a_sign() {
+        assert_eq!(format!("{:.3}", without_negative_zero(-1.0e-6, 3)), "0.000");
+        assert_eq!(format!("{:.3}", without_negative_zero(-0.0, 3)), "0.000");
+        assert_eq!(format!("{:.2}", without_negative_zero(-0.004, 2)), "0.00");
+        // what does not round to zero keeps its sign and its digits
+        assert_eq!(
+            format!("{:.3}", without_negative_zero(-0.0006, 3)),
+            "-0.001"
+        );
+        assert_eq!(format!("{:.2}", without_negative_zero(86.2, 2)), "86.20");
+        assert!(without_negative_zero(f64::NAN, 3).is_nan());
+    }
 }
