@@ -47,6 +47,7 @@ pub mod modal;
 pub mod modal_energy;
 pub mod plot;
 pub mod preflight;
+pub mod process_liveness;
 pub mod recording;
 pub mod scenario;
 pub mod solver;

@@ -497,8 +497,15 @@ fn dispatch(cli: Cli) -> Result<()> {
             let output = whipsim::recording::OutputFile::new("--rrd", &rrd)?;
             let comparison = whipsim::recording::compare::compare(&a, &b, Some(output.path()))?;
             output.commit()?;
-            print!("{}", comparison.table());
-            println!("overlay: {}", rrd.display());
+            if is_stdout(&rrd) {
+                // the overlay went to stdout (`--rrd /dev/stdout | rerun -`): the table must not
+                // follow it into the stream
+                eprint!("{}", comparison.table());
+                eprintln!("overlay: {}", rrd.display());
+            } else {
+                print!("{}", comparison.table());
+                println!("overlay: {}", rrd.display());
+            }
             Ok(())
         }
         Some(Command::Sweep(args)) => whipsim::sweep::sweep_main(&args),
@@ -518,6 +525,22 @@ fn dispatch(cli: Cli) -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// Whether `path` is this process's standard output (`/dev/stdout`, `/proc/self/fd/1`, or the
+/// pipe or file stdout is): the same device and inode.
+fn is_stdout(path: &std::path::Path) -> bool {
+    use std::os::fd::AsFd;
+    use std::os::unix::fs::MetadataExt;
+    let Ok(target) = std::fs::metadata(path) else {
+        return false;
+    };
+    let Ok(stdout) = std::io::stdout().as_fd().try_clone_to_owned() else {
+        return false;
+    };
+    std::fs::File::from(stdout)
+        .metadata()
+        .is_ok_and(|m| m.dev() == target.dev() && m.ino() == target.ino())
 }
 
 /// A command-line value refused: bad input (exit status 2), named by its option.

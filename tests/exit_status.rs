@@ -317,6 +317,31 @@ fn replay_export_and_compare_refuse_to_write_over_an_archive() {
             .ok(),
         Some(true)
     );
+    // the overlay to stdout (`--rrd /dev/stdout | rerun -`): the stream is the .rrd alone, the
+    // table goes to stderr (it was printed after the .rrd, into the stream)
+    let streamed = dir.join("streamed.rrd");
+    let out = Command::new(env!("CARGO_BIN_EXE_whipsim"))
+        .args(["compare", case, other, "--rrd", "/dev/stdout"])
+        .current_dir(&dir)
+        .stdout(std::fs::File::create(&streamed).expect("stdout file"))
+        .output()
+        .expect("whipsim starts");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(stderr.contains("overlay: /dev/stdout"), "{stderr}");
+    // stdout was a regular file: the .rrd was renamed over the `/dev/stdout` link, which as
+    // root replaced the link with a file
+    assert!(
+        std::fs::symlink_metadata("/dev/stdout").is_ok_and(|m| !m.file_type().is_file()),
+        "/dev/stdout was replaced by a file"
+    );
+    let bytes = std::fs::read(&streamed).expect("the streamed .rrd");
+    assert!(bytes.starts_with(b"RRF2"), "not an .rrd");
+    assert!(
+        bytes.ends_with(b"RRF2FOOT\x01\0\0\0"),
+        "the stream does not end with the .rrd's footer: {:?}",
+        String::from_utf8_lossy(&bytes[bytes.len().saturating_sub(200)..])
+    );
     // a folder without a recording is named as such
     let (status, stderr) = whipsim_in(&dir, &["replay", "--rrd", "none.rrd", "recordings"]);
     assert_ne!(status, Some(0));

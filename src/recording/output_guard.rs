@@ -90,6 +90,29 @@ impl OutputFile {
     /// The output `target`, given by the command-line option `option`; a folder is refused
     /// (bad input, naming the option).
     pub fn new(option: &str, target: &Path) -> Result<Self, RecordingError> {
+        // through a link to where it points (`/dev/stdout` → `/proc/self/fd/1` → the file
+        // stdout was redirected to): renaming over the link would replace the link itself
+        // (as root, `--rrd /dev/stdout > file` turned `/dev/stdout` into a regular file). A
+        // link that resolves to no path (a pipe's `pipe:[…]`, a dangling link) is written
+        // through in place
+        let is_link = std::fs::symlink_metadata(target).is_ok_and(|m| m.file_type().is_symlink());
+        let resolved;
+        let target = if is_link {
+            match std::fs::canonicalize(target) {
+                Ok(path) => {
+                    resolved = path;
+                    resolved.as_path()
+                }
+                Err(_) => {
+                    return Ok(Self {
+                        target: target.to_path_buf(),
+                        temporary: None,
+                    })
+                }
+            }
+        } else {
+            target
+        };
         let kind = std::fs::metadata(target).ok().map(|m| m.file_type());
         if kind.is_some_and(|k| k.is_dir()) {
             return Err(RecordingError::InvalidSetting(InvalidField::new(
@@ -103,6 +126,7 @@ impl OutputFile {
                 .file_name()
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default();
+            remove_stale_partials(target, &name);
             target.with_file_name(format!(".{name}.partial-{}", std::process::id()))
         });
         Ok(Self {
@@ -127,6 +151,36 @@ impl OutputFile {
                 }
             }),
             None => Ok(()),
+        }
+    }
+}
+
+/// Removes the temporary files `.<name>.partial-<pid>` beside `target` that a command killed
+/// while it wrote (`kill -9`, power loss) left behind: those whose process is gone
+/// ([`crate::process_liveness::holds`]). A partial file of a command still writing is left
+/// alone, and so is anything the folder does not let this process read or remove.
+fn remove_stale_partials(target: &Path, name: &str) {
+    let folder = match target.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let Ok(entries) = std::fs::read_dir(folder) else {
+        return;
+    };
+    let prefix = format!(".{name}.partial-");
+    let now = std::time::SystemTime::now();
+    for entry in entries.flatten() {
+        let file_name = entry.file_name();
+        let Some(pid) = file_name.to_str().and_then(|n| n.strip_prefix(&prefix)) else {
+            continue;
+        };
+        if pid.is_empty() || !pid.bytes().all(|b| b.is_ascii_digit()) {
+            continue; // not one of ours
+        }
+        let written = entry.metadata().ok().and_then(|m| m.modified().ok());
+        let regular = entry.file_type().is_ok_and(|t| t.is_file());
+        if regular && !crate::process_liveness::holds(pid, written, now) {
+            let _ = std::fs::remove_file(entry.path());
         }
     }
 }
@@ -192,6 +246,39 @@ mod tests {
             1,
             "only the target"
         );
+        // a partial file of a command killed while it wrote is removed by the next command to
+        // write the target; one of a command still writing is not
+        let killed = dir.join(".out.rrd.partial-999999999");
+        std::fs::write(&killed, b"half of a killed run's table").unwrap();
+        let live = dir.join(format!(".out.rrd.partial-{}", std::process::id()));
+        let unrelated = dir.join(".out.rrd.partial-notes");
+        std::fs::write(&unrelated, b"not ours").unwrap();
+        let output = OutputFile::new("--rrd", &target).unwrap();
+        assert!(
+            !killed.exists(),
+            "a dead writer's partial file is left behind"
+        );
+        assert_eq!(output.path(), live.as_path());
+        std::fs::write(output.path(), b"in progress").unwrap();
+        let second = OutputFile::new("--rrd", &target).unwrap();
+        assert!(live.exists(), "a live writer's partial file was removed");
+        assert!(unrelated.exists());
+        drop(second);
+        drop(output);
+        std::fs::remove_file(&unrelated).unwrap();
+        // through a link: the file it points to is replaced, the link stays a link
+        let link = dir.join("link.rrd");
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        let output = OutputFile::new("--rrd", &link).unwrap();
+        assert_eq!(output.path().parent(), target.parent());
+        std::fs::write(output.path(), b"through the link").unwrap();
+        output.commit().unwrap();
+        assert!(std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink());
+        assert_eq!(std::fs::read(&target).unwrap(), b"through the link");
+        std::fs::remove_file(&link).unwrap();
         // a device is written in place; a folder is refused
         let device = std::path::Path::new("/dev/null");
         assert_eq!(OutputFile::new("--out", device).unwrap().path(), device);

@@ -14,7 +14,6 @@ pub mod levels;
 pub mod parquet_file;
 pub mod path;
 pub mod plan;
-pub mod runner_liveness;
 pub mod slurm;
 pub mod store;
 pub mod table;

@@ -176,7 +176,7 @@ impl SweepDir {
 
     /// Takes the lock of point `id`; None when another live runner holds it. A lock left by a
     /// runner of this host that is gone (kill -9, a zombie, a reused process id, a name never
-    /// written) is taken over ([`super::runner_liveness`]).
+    /// written) is taken over ([`crate::process_liveness`]).
     pub fn lock(&self, id: &str) -> Result<Option<PointLock>, SweepError> {
         let path = self.path.join("results").join(format!("{id}.lock"));
         let me = format!("{} {}", hostname(), std::process::id());
@@ -201,7 +201,7 @@ impl SweepDir {
                     // creating the file and writing its name)
                     let here = host.is_empty() || host == hostname();
                     let stale =
-                        here && !super::runner_liveness::holds(pid, written, SystemTime::now());
+                        here && !crate::process_liveness::holds(pid, written, SystemTime::now());
                     if !stale {
                         return Ok(None);
                     }

@@ -1,16 +1,17 @@
-//! Whether the runner named in a point's lock file (`results/<point>.lock`: host and process
-//! id) still holds it. A lock of a runner on another host is always honoured (its host may be
-//! a cluster node this one cannot see). On this host a lock is taken over when its runner is
-//! gone:
+//! Whether the process named in a file still owns it, on this host: a sweep point's lock
+//! (`results/<point>.lock`: host and process id; a lock of a runner on another host is always
+//! honoured, its host may be a cluster node this one cannot see), and a command's temporary
+//! output (`.<name>.partial-<pid>`, [`crate::recording::OutputFile`]). A file is no longer
+//! owned when its process is gone:
 //!
 //! - no process has its id;
 //! - the process is a zombie (killed and not yet reaped: in a container without an init that
 //!   reaps, a `kill -9`ed runner stays one for as long as its parent lives, and its points were
 //!   skipped as "held by another runner");
-//! - the process started after the lock file was last written: the id was reused by another
+//! - the process started after the file was last written: the id was reused by another
 //!   program;
-//! - the lock file names no process (the runner was killed between creating the file and
-//!   writing its name) and was written more than [`UNNAMED_LOCK_GRACE`] ago.
+//! - the file names no process (the runner was killed between creating the file and writing
+//!   its name) and was written more than [`UNNAMED_LOCK_GRACE`] ago.
 
 use std::path::Path;
 use std::time::{Duration, SystemTime};
