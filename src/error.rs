@@ -62,6 +62,28 @@ pub fn join_path(prefix: &str, path: &str) -> String {
     }
 }
 
+/// Longest line of a parser's message as shown, characters.
+const SHOWN_LINE_CHARS: usize = 200;
+
+/// `text` with every line longer than [`SHOWN_LINE_CHARS`] cut there and marked (`… (N more
+/// characters)`): a parser's message quotes the offending line of the file, and a file of one
+/// 200 000-character line filled the terminal. The caret under the quoted line stays aligned
+/// (both are cut at the same column); the message's line and column say where the rest is.
+pub fn clip_long_lines(text: &str) -> String {
+    text.lines()
+        .map(|line| {
+            let count = line.chars().count();
+            if count <= SHOWN_LINE_CHARS {
+                line.to_string()
+            } else {
+                let kept: String = line.chars().take(SHOWN_LINE_CHARS).collect();
+                format!("{kept}… ({} more characters)", count - SHOWN_LINE_CHARS)
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
 /// A configuration that cannot be used.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ConfigError {
@@ -69,7 +91,7 @@ pub enum ConfigError {
     #[error("invalid config: `{}` = {}: {}", .0.path, .0.value, .0.reason)]
     Invalid(InvalidField),
     /// The file is not valid TOML for this schema (unknown field, wrong type, …).
-    #[error("cannot parse config {source_name}: {message}")]
+    #[error("cannot parse config {source_name}: {}", clip_long_lines(.message))]
     Parse {
         /// File name or `<embedded default>`.
         source_name: String,
@@ -265,5 +287,35 @@ mod tests {
         assert!(require_finite("a", f64::INFINITY).is_err());
         let e = require_in_range("g", 3.0, 0.5, 1.0, "").unwrap_err();
         assert_eq!(e.reason, "must lie in [5e-1, 1e0]");
+    }
+}
+
+#[cfg(test)]
+mod clip_tests {
+    use super::clip_long_lines;
+
+    #[test]
+    fn a_long_quoted_line_is_cut_and_short_ones_are_kept() {
+        let long = format!("1 | a = {}", "[".repeat(100_000));
+        let caret = format!("  | {}^", " ".repeat(84));
+        let message = format!(
+            "TOML parse error at line 1, column 84\n{long}\n{caret}\nrecursion limit exceeded"
+        );
+        let shown = clip_long_lines(&message);
+        let lines: Vec<&str> = shown.lines().collect();
+        assert_eq!(lines.len(), 4);
+        assert_eq!(lines[0], "TOML parse error at line 1, column 84");
+        assert!(lines[1].starts_with("1 | a = [[["), "{}", lines[1]);
+        assert!(
+            lines[1].ends_with("… (99808 more characters)"),
+            "{}",
+            lines[1]
+        );
+        assert_eq!(
+            lines[1].chars().count(),
+            200 + "… (99808 more characters)".chars().count()
+        );
+        assert_eq!(lines[2], caret, "the caret line is short and kept whole");
+        assert_eq!(lines[3], "recursion limit exceeded");
     }
 }

@@ -24,7 +24,7 @@ pub enum SweepError {
         reason: String,
     },
     /// The sweep file cannot be parsed.
-    #[error("cannot parse sweep file {source_name}: {message}")]
+    #[error("cannot parse sweep file {source_name}: {}", crate::error::clip_long_lines(.message))]
     Parse {
         /// File name.
         source_name: String,
