@@ -10,8 +10,8 @@ use std::process::ExitCode;
 /// The exit statuses, as `--help` of `whipsim` and of every study binary states them.
 pub const STATUS_HELP: &str = "Exit status: 0 success; 1 a run that failed (a diverged step, a \
      case that did not complete, an unwritable recording); 2 bad input (a refused field, a \
-     config that cannot be read or parsed, a bad command line, a case refused at set-up, an \
-     archive that cannot be read). A \
+     config that cannot be read or parsed, a measured gauge record that breaks its format, a \
+     bad command line, a case refused at set-up, an archive that cannot be read). A \
      closed stdout (`whipsim run … | head`) ends quietly (status 141 from SIGPIPE).";
 
 /// Exit status of a run that failed.
@@ -20,8 +20,9 @@ pub const RUN_FAILED: u8 = 1;
 pub const BAD_INPUT: u8 = 2;
 
 /// The exit status for `error`: [`BAD_INPUT`] when its chain holds a refused field or an
-/// unreadable config (or a refused sweep file or point, or an archive that `replay`,
-/// `export` or `compare` cannot read), else [`RUN_FAILED`].
+/// unreadable config (or a refused sweep file or point, a measured gauge record that does not
+/// read or follow its format, or an archive that `replay`, `export` or `compare` cannot read),
+/// else [`RUN_FAILED`].
 pub fn status_of(error: &anyhow::Error) -> u8 {
     let bad_input = error.chain().any(|cause| {
         cause.is::<InvalidField>()
@@ -49,6 +50,13 @@ pub fn status_of(error: &anyhow::Error) -> u8 {
                         | crate::sweep::SweepError::Parse { .. }
                         | crate::sweep::SweepError::Unreadable { .. }
                         | crate::sweep::SweepError::Base(_)
+                )
+            )
+            || matches!(
+                cause.downcast_ref::<crate::measured::MeasuredError>(),
+                Some(
+                    crate::measured::MeasuredError::Format { .. }
+                        | crate::measured::MeasuredError::Io { .. }
                 )
             )
             || matches!(

@@ -494,6 +494,48 @@ fn a_measured_comparison_with_a_missing_gauge_file_is_refused_not_run_on_the_syn
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A measured gauge record that breaks its format, or names a gauge off the hull, is bad input:
+/// exit status 2 and nothing run or written. A malformed file ended with status 1, as if a
+/// run had failed; a gauge at x = 500 m on the 70 m hull was compared, silently, with the bow
+/// node's response.
+#[test]
+fn a_measured_record_that_is_malformed_or_off_the_hull_is_bad_input() {
+    let dir = work_dir("measured");
+    let shipped = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/studies/data/synthetic_gauges.csv"
+    ))
+    .expect("synthetic_gauges.csv");
+    let malformed = shipped.replacen("\n0.005,", "\n0.005,nan,", 1);
+    let off_hull = shipped.replace("x_m=68", "x_m=500");
+    assert_ne!(malformed, shipped);
+    assert_ne!(off_hull, shipped);
+    for (name, text, expected) in [
+        (
+            "malformed.csv",
+            malformed,
+            "malformed.csv:15: 7 fields, expected 6",
+        ),
+        (
+            "off_hull.csv",
+            off_hull,
+            "`gauges[2].x_m` = 500: gauge `bow_acceleration` of off_hull.csv lies off the hull",
+        ),
+    ] {
+        std::fs::write(dir.join(name), text).expect("write");
+        let out = Command::new(env!("CARGO_BIN_EXE_measured_comparison"))
+            .args(["--measured", name, "--record", "none", "--no-plots"])
+            .current_dir(&dir)
+            .output()
+            .expect("starts");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {stderr}");
+        assert!(stderr.contains(expected), "{name}: {stderr}");
+        assert!(!dir.join("recordings").exists(), "{name}: a run was made");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// The figures of a study, written when the disk fills (here the file-size limit,
 /// RLIMIT_FSIZE, set between the size of `summary.json` and that of the largest figure, so the
 /// summary is written and a figure is not): a PNG used to be left truncated under its final

@@ -86,6 +86,32 @@ pub fn comparison_run(
         .into_iter()
         .find(|c| c.name == spec.case)
         .ok_or_else(|| anyhow::anyhow!("study `{}` has no case `{}`", spec.study, spec.case))?;
+    // a gauge off the hull would be compared with the nearest end node's response, silently
+    let hull = case.config.hull.build()?;
+    let stern_x_m = hull.node_x()[0];
+    let bow_x_m = stern_x_m + hull.length();
+    // slack for a gauge written at a rounded end position, m
+    let slack_m = 1e-6 * hull.length();
+    for (i, gauge) in record.gauges.iter().enumerate() {
+        if !(stern_x_m - slack_m..=bow_x_m + slack_m).contains(&gauge.x_m) {
+            return Err(crate::error::InvalidField::new(
+                format!("gauges[{i}].x_m"),
+                crate::error::number(gauge.x_m),
+                format!(
+                    "gauge `{}` of {} lies off the hull of case `{}`: its nodes run from x = {} \
+                     m (stern) to {} m (bow)",
+                    gauge.name,
+                    args.measured
+                        .as_ref()
+                        .map_or(spec.measured_csv.clone(), |p| p.display().to_string()),
+                    spec.case,
+                    crate::error::number(stern_x_m),
+                    crate::error::number(bow_x_m)
+                ),
+            )
+            .into());
+        }
+    }
     let stations: Vec<f64> = record.gauges.iter().map(|g| g.x_m).collect();
     file.study.velocity_stations_m = Some(stations);
     if !args.run.cases.is_empty() {
