@@ -40,6 +40,7 @@ pub fn status_of(error: &anyhow::Error) -> u8 {
                 Some(
                     crate::recording::RecordingError::InvalidSetting(_)
                         | crate::recording::RecordingError::Unreadable(_)
+                        | crate::recording::RecordingError::Decode { .. }
                 )
             )
             || matches!(

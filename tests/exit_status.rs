@@ -653,5 +653,48 @@ fn an_unreadable_archive_is_bad_input_to_replay_export_and_compare() {
         assert_eq!(status, Some(2), "{args:?}: {stderr}");
         assert!(stderr.contains("whipsim recover"), "{args:?}: {stderr}");
     }
+    // files that are no whipsim archive at all, each said so in words: a text file of 6 bytes
+    // (it was `Invalid argument (os error 22)`, exit 1 from replay and 2 from export), an empty
+    // file, random bytes, and a valid MCAP file of no whipsim run (what `recover` makes of an
+    // empty file: replay said "not a whipsim recording" with exit 1 and without the file)
+    let empty_mcap = {
+        let mut bytes = Vec::new();
+        let mut writer = mcap::Writer::new(std::io::Cursor::new(&mut bytes)).expect("writer");
+        writer.finish().expect("finish");
+        drop(writer);
+        bytes
+    };
+    for (name, bytes, says) in [
+        (
+            "text.mcap",
+            b"hello\n".to_vec(),
+            "not an MCAP file: it does not start with the MCAP magic",
+        ),
+        (
+            "empty.mcap",
+            Vec::new(),
+            "not an MCAP file: the file is empty",
+        ),
+        (
+            "short.mcap",
+            mcap::MAGIC[..5].to_vec(),
+            "not an MCAP file: the file ends after 5 bytes",
+        ),
+        ("foreign.mcap", empty_mcap, "not a whipsim recording"),
+    ] {
+        std::fs::write(dir.join(name), bytes).expect("write");
+        for args in [
+            vec!["replay", "--rrd", "out.rrd", name],
+            vec!["export", "--format", "csv", "--out", "out.csv", name],
+            vec!["compare", name, name, "--rrd", "out.rrd"],
+        ] {
+            let (status, stderr) = whipsim_in(&dir, &args);
+            assert_eq!(status, Some(2), "{args:?}: {stderr}");
+            assert!(
+                stderr.contains(name) && stderr.contains(says),
+                "{args:?}: {stderr}"
+            );
+        }
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -226,8 +226,8 @@ struct Accumulator {
 pub fn compare(a: &Path, b: &Path, rrd: Option<&Path>) -> Result<Comparison, RecordingError> {
     let head_a = RecordingHead::from_file(a)?;
     let head_b = RecordingHead::from_file(b)?;
-    let meta_a = RunMetadata::from_records(&head_a.metadata)?;
-    let meta_b = RunMetadata::from_records(&head_b.metadata)?;
+    let meta_a = RunMetadata::of_archive(&head_a, a)?;
+    let meta_b = RunMetadata::of_archive(&head_b, b)?;
     let (plan_a, plan_b) = (
         RecordedPlan::from_head(&head_a, &meta_a)?,
         RecordedPlan::from_head(&head_b, &meta_b)?,

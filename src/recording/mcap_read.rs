@@ -66,6 +66,35 @@ fn mcap_error(path: &Path, e: impl std::fmt::Display) -> RecordingError {
     RecordingError::Unreadable(format!("{}: {text}{hint}", path.display()))
 }
 
+/// Refuses a file that does not start with the MCAP magic, or is shorter than it (an empty
+/// file, a text file named `.mcap`): said plainly, not as the reader's seek error
+/// (`Invalid argument (os error 22)` for a 6-byte file) or its bad magic number.
+fn require_mcap_magic(path: &Path) -> Result<(), RecordingError> {
+    let mut head = Vec::with_capacity(mcap::MAGIC.len());
+    File::open(path)
+        .and_then(|f| f.take(mcap::MAGIC.len() as u64).read_to_end(&mut head))
+        .map_err(|e| io_error(path, e))?;
+    if head[..] == mcap::MAGIC[..] {
+        return Ok(());
+    }
+    let why = if head.is_empty() {
+        "the file is empty".to_string()
+    } else if mcap::MAGIC.starts_with(&head) {
+        format!("the file ends after {} bytes", head.len())
+    } else {
+        "it does not start with the MCAP magic".to_string()
+    };
+    let hint = if super::write_lock::is_being_written(path) {
+        format!(" ({STILL_WRITTEN})")
+    } else {
+        String::new()
+    };
+    Err(RecordingError::Unreadable(format!(
+        "{}: not an MCAP file: {why}{hint}",
+        path.display()
+    )))
+}
+
 fn io_error(path: &Path, source: std::io::Error) -> RecordingError {
     RecordingError::Io {
         path: path.to_path_buf(),
@@ -109,6 +138,7 @@ impl RecordingHead {
     /// The head of the recording `path`: from its summary section when that lists every
     /// channel and metadata record, else by streaming every record of the file.
     pub fn from_file(path: &Path) -> Result<Self, RecordingError> {
+        require_mcap_magic(path)?;
         match Self::from_summary(path)? {
             Some(head) => Ok(head),
             // no summary yet: the writer may still be at work (a file is read once closed)

@@ -43,6 +43,13 @@ pub struct RunMetadata {
 }
 
 impl RunMetadata {
+    /// The run metadata of the archive `path` (with head `head`): an archive without it is not
+    /// a whipsim recording, which the error says with the file's name.
+    pub fn of_archive(head: &RecordingHead, path: &Path) -> Result<Self, RecordingError> {
+        Self::from_records(&head.metadata)
+            .map_err(|e| RecordingError::Unreadable(format!("{}: {e}", path.display())))
+    }
+
     /// Parses the `whipsim` metadata record.
     pub fn from_records(
         records: &BTreeMap<String, BTreeMap<String, String>>,
@@ -266,7 +273,7 @@ pub(crate) fn replay_into(
 /// (see [`super::mcap_read`]).
 pub fn replay(mcap_path: &Path, rrd_path: &Path) -> Result<ReplayStatistics, RecordingError> {
     let head = RecordingHead::from_file(mcap_path)?;
-    let meta = RunMetadata::from_records(&head.metadata)?;
+    let meta = RunMetadata::of_archive(&head, mcap_path)?;
     let rec = open_rrd(rrd_path, &format!("{}/replay", meta.name), &meta.name)?;
     let mut sink = RerunSink::new(rec, "", super::settings::DEFAULT_BLOCK_STEPS, None);
     let messages = MessageFile::open_showing(mcap_path, Some("replay"))?;
