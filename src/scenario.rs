@@ -228,9 +228,11 @@ impl Scenario {
                     shape: m.shape.clone(),
                 })
                 .collect();
+            let node_x = hull.node_x();
             let context = crate::internal::HullContext {
                 node_count: hull.node_count(),
                 section_radius_m: &radii,
+                node_x_m: &node_x,
                 whipping_frequency_hz: whipping,
                 modes: &samples,
             };
@@ -253,6 +255,25 @@ impl Scenario {
                         0.0
                     }
                 },
+            )));
+        }
+        if let Some((first, second)) = builder.repeated_name() {
+            let paths = model_paths(&config);
+            let path = |k: usize| {
+                paths
+                    .get(k)
+                    .cloned()
+                    .unwrap_or_else(|| format!("model {k}"))
+            };
+            return Err(SetupError::Config(ConfigError::invalid(
+                path(second),
+                format!("`{}`", builder.model_name(second)),
+                format!(
+                    "{} has this model name already: model names must be unique (a device may \
+                     not be named after the hull, `hydro.name` or a damping model, and each \
+                     damping kind is given once)",
+                    path(first)
+                ),
             )));
         }
         let system = builder.build()?;
@@ -302,6 +323,29 @@ impl Scenario {
         )?;
         Ok((analysis, self.hull, self.dry_modes, self.config))
     }
+}
+
+/// Where in the run config each model of the system comes from, in the order
+/// [`Scenario::build_with`] pushes them: the hull, each damping entry, the hydrodynamic model,
+/// the internal devices (sprung masses, modal structures, absorbers, tanks), the impulses.
+fn model_paths(config: &RunConfig) -> Vec<String> {
+    let mut paths = vec!["the hull".to_string()];
+    paths.extend((0..config.damping.len()).map(|i| format!("damping[{i}]")));
+    if config.hydro.is_some() && config.environment.is_some() {
+        paths.push("hydro.name".to_string());
+    }
+    if let Some(internal) = &config.internal {
+        for (kind, count) in [
+            ("sprung_masses", internal.sprung_masses.len()),
+            ("modal_structures", internal.modal_structures.len()),
+            ("absorbers", internal.absorbers.len()),
+            ("tanks", internal.tanks.len()),
+        ] {
+            paths.extend((0..count).map(|i| format!("internal.{kind}[{i}].name")));
+        }
+    }
+    paths.extend((0..config.impulse.len()).map(|i| format!("impulse[{i}]")));
+    paths
 }
 
 /// The hull as the bubble sees it: its axis depth, largest radius and length along x.

@@ -62,6 +62,25 @@ impl SystemBuilder {
         self.models.push(model);
     }
 
+    /// The name of the `k`-th model pushed.
+    pub fn model_name(&self, k: usize) -> &str {
+        self.models[k].name()
+    }
+
+    /// The first model whose name an earlier model already has: (the earlier one's index, its
+    /// index), in push order; `None` when every name is unique ([`SystemBuilder::build`]
+    /// refuses a repeated name).
+    pub fn repeated_name(&self) -> Option<(usize, usize)> {
+        let mut seen = std::collections::HashMap::new();
+        for (k, model) in self.models.iter().enumerate() {
+            if let Some(&first) = seen.get(model.name()) {
+                return Some((first, k));
+            }
+            seen.insert(model.name(), k);
+        }
+        None
+    }
+
     /// Numbers every model's own DOF, binds the models and collects the sparsity pattern.
     pub fn build(mut self) -> Result<System, ModelError> {
         let mut first = Vec::with_capacity(self.models.len());

@@ -156,6 +156,55 @@ fn every_module_names_the_full_path() {
             "impulse[0].start_s",
             "0.01",
         ),
+        // a device outside the hull: 100 m below its node, or a tank longer than the hull (both
+        // ran); a full tank, sloshed against its roof
+        (
+            "mass_kg = 20000.0",
+            "mass_kg = 20000.0\narm_m = [0.0, 0.0, -100.0]",
+            "internal.sprung_masses[0].arm_m",
+            "[0, 0, -100]",
+        ),
+        (
+            "frequency_hz = 8.0",
+            concat!(
+                "frequency_hz = 8.0\n[[internal.tanks]]\nname = \"t\"\nnode = 3\n",
+                "bottom_centre_arm_m = [0.0, 0.0, -2.5]\nlength_m = 200.0\nbreadth_m = 3.0\n",
+                "height_m = 3.0\nliquid_depth_m = 1.5"
+            ),
+            "internal.tanks[0].bottom_centre_arm_m",
+            "[0, 0, -2.5]",
+        ),
+        (
+            "frequency_hz = 8.0",
+            concat!(
+                "frequency_hz = 8.0\n[[internal.tanks]]\nname = \"t\"\nnode = 3\n",
+                "bottom_centre_arm_m = [0.0, 0.0, -2.5]\nlength_m = 4.0\nbreadth_m = 3.0\n",
+                "height_m = 3.0\nliquid_depth_m = 3.0"
+            ),
+            "internal.tanks[0].liquid_depth_m",
+            "3",
+        ),
+        // a model name given twice: a device named after the hull or the hydro model, two
+        // damping entries of one kind (exit status 1, "model `hull`: two models have this
+        // name", no field named)
+        (
+            "name = \"engine\"",
+            "name = \"hull\"",
+            "internal.sprung_masses[0].name",
+            "`hull`",
+        ),
+        (
+            "name = \"engine\"",
+            "name = \"hydro\"",
+            "internal.sprung_masses[0].name",
+            "`hydro`",
+        ),
+        (
+            "name = \"wet\"",
+            "name = \"wet\"\ndamping = [{ kind = \"modal\", zeta = 0.01 }, { kind = \"modal\", zeta = 0.02 }]",
+            "damping[1]",
+            "`modal_damping`",
+        ),
         // a charge 1 m below the axis of a 7 m hull is inside it
         (
             "depth_m = 75.0",

@@ -1379,6 +1379,7 @@ fn configuration_builds_every_device_kind() {
     let hull = HullContext {
         node_count: 3,
         section_radius_m: &[3.5, 3.5, 3.5],
+        node_x_m: &[0.0, 35.0, 70.0],
         whipping_frequency_hz: Some(2.5),
         modes: &modes,
     };

@@ -75,7 +75,9 @@ pub struct SprungMassConfig {
     /// Direction of its mount, hull axes (normalised). Default `[0, 0, 1]` (vertical).
     #[serde(default = "default_direction")]
     pub direction: [f64; 3],
-    /// Arm from the beam axis to the attachment point, m. Default `[0, 0, 0]`.
+    /// Arm from the beam axis to the attachment point, m (x along the axis, y, z across);
+    /// the point must lie inside the hull: within the section radius, between the ends.
+    /// Default `[0, 0, 0]`.
     #[serde(default)]
     pub arm_m: [f64; 3],
     /// Mass, kg.
@@ -105,7 +107,8 @@ pub struct ModalStructureConfig {
     /// Direction of base motion the modes respond to. Default `[0, 0, 1]` (vertical).
     #[serde(default = "default_direction")]
     pub direction: [f64; 3],
-    /// Arm from the beam axis to the base, m. Default `[0, 0, 0]`.
+    /// Arm from the beam axis to the base, m; inside the hull (see the sprung mass's).
+    /// Default `[0, 0, 0]`.
     #[serde(default)]
     pub arm_m: [f64; 3],
     /// Total mass of the structure, kg.
@@ -125,7 +128,7 @@ pub struct AbsorberConfig {
     /// Direction of its mount. Default `[0, 0, 1]` (vertical).
     #[serde(default = "default_direction")]
     pub direction: [f64; 3],
-    /// Arm from the beam axis, m. Default `[0, 0, 0]`.
+    /// Arm from the beam axis, m; inside the hull (see the sprung mass's). Default `[0, 0, 0]`.
     #[serde(default)]
     pub arm_m: [f64; 3],
     /// Absorber mass, kg.
@@ -170,7 +173,8 @@ pub struct TankConfig {
     pub name: String,
     /// Hull node it sits on.
     pub node: usize,
-    /// Arm from the beam axis to the centre of the tank's inside bottom, m.
+    /// Arm from the beam axis to the centre of the tank's inside bottom, m: every corner of the
+    /// tank inside the hull section and between the hull's ends.
     pub bottom_centre_arm_m: [f64; 3],
     /// Angle of the length axis from the hull's x axis towards y, rad. Default 0.
     #[serde(default)]
@@ -181,7 +185,7 @@ pub struct TankConfig {
     pub breadth_m: f64,
     /// Inside height, m.
     pub height_m: f64,
-    /// Liquid depth `h`, m.
+    /// Liquid depth `h`, m: below the inside height (a full tank has no free surface).
     pub liquid_depth_m: f64,
     /// Liquid density, kg/m³. Default 1000.
     #[serde(default = "default_density")]
@@ -210,10 +214,71 @@ pub struct HullContext<'a> {
     pub node_count: usize,
     /// Inside radius of the pressure hull at each node, m (`node_count` entries).
     pub section_radius_m: &'a [f64],
+    /// Position of each node along the hull axis, m (`node_count` entries; empty: the axial
+    /// extent of devices is not checked).
+    pub node_x_m: &'a [f64],
     /// Fundamental whipping frequency, Hz (needed by tanks with the default truncation).
     pub whipping_frequency_hz: Option<f64>,
     /// Hull modes, for absorbers (index 0 is `mode = 1`).
     pub modes: &'a [HullModeSample],
+}
+
+/// Slack of the inside-the-hull checks, relative to the section radius or the hull length:
+/// a point written at the rounded radius or end position is inside.
+const ENVELOPE_SLACK: f64 = 1e-9;
+
+impl HullContext<'_> {
+    /// Refuses points (arms from hull node `node`, m: x along the axis, y, z across) that lie
+    /// outside the hull: farther from the axis than the section radius at the node, or beyond
+    /// the hull's ends along x. An internal device sits inside the pressure hull; one placed
+    /// 100 m below its node ran, as a lever 30 times the hull's radius. `field` and `value`
+    /// name the refused field and its value as written, `what` the point in the message. Unchecked when the context gives no
+    /// section radius or node positions for the node.
+    pub fn check_inside<const N: usize>(
+        &self,
+        field: &str,
+        value: [f64; 3],
+        node: usize,
+        points: [[f64; 3]; N],
+        what: &str,
+    ) -> Result<(), InvalidField> {
+        for p in points {
+            if let Some(&radius) = self.section_radius_m.get(node) {
+                let from_axis = p[1].hypot(p[2]);
+                if from_axis > radius * (1.0 + ENVELOPE_SLACK) {
+                    return Err(InvalidField::new(
+                        field,
+                        super::format_vector(value),
+                        format!(
+                            "{what} (y, z) = ({:.3}, {:.3}) m is {from_axis:.3} m from the hull axis, \
+                             outside the section radius {radius} m at node {node}: an internal \
+                             device sits inside the hull",
+                            p[1], p[2]
+                        ),
+                    ));
+                }
+            }
+            if let (Some(&x_node), Some(&first), Some(&last)) = (
+                self.node_x_m.get(node),
+                self.node_x_m.first(),
+                self.node_x_m.last(),
+            ) {
+                let x = x_node + p[0];
+                let slack = ENVELOPE_SLACK * (last - first).abs();
+                if x < first - slack || x > last + slack {
+                    return Err(InvalidField::new(
+                        field,
+                        super::format_vector(value),
+                        format!(
+                            "{what} at x = {x:.3} m lies beyond the hull's ends (x = {first} … \
+                             {last} m)"
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 impl InternalConfig {
@@ -260,7 +325,9 @@ fn point(
     direction: [f64; 3],
     arm_m: [f64; 3],
 ) -> Result<Attachment, InvalidField> {
-    Attachment::hull_point(node, hull.node_count, direction, arm_m)
+    let attachment = Attachment::hull_point(node, hull.node_count, direction, arm_m)?;
+    hull.check_inside("arm_m", arm_m, node, [arm_m], "the attachment point")?;
+    Ok(attachment)
 }
 
 /// What a refused mount damping ratio adds: the way to give a mount damped past critical.
@@ -426,18 +493,14 @@ impl TankConfig {
             }
             TruncationConfig::ModeCount(n) => SloshingTruncation::ModeCount { modes: n },
         };
-        let tank = SloshingTank::new(
-            name,
-            RectangularTank {
-                length_m: self.length_m,
-                breadth_m: self.breadth_m,
-                height_m: self.height_m,
-                liquid_depth_m: self.liquid_depth_m,
-                liquid_density_kg_m3: self.liquid_density_kg_m3,
-            },
-            self.damping_ratio,
-            truncation,
-        )?;
+        let geometry = RectangularTank {
+            length_m: self.length_m,
+            breadth_m: self.breadth_m,
+            height_m: self.height_m,
+            liquid_depth_m: self.liquid_depth_m,
+            liquid_density_kg_m3: self.liquid_density_kg_m3,
+        };
+        let tank = SloshingTank::new(name, geometry, self.damping_ratio, truncation)?;
         if self.node >= hull.node_count {
             return Err(InvalidField::new(
                 "node",
@@ -456,12 +519,21 @@ impl TankConfig {
                     "no section radius is known for this node",
                 )
             })?;
-        tank.on_hull(&TankMount {
+        let device = tank.on_hull(&TankMount {
             node: self.node,
             hull_node_count: hull.node_count,
             bottom_centre_arm_m: self.bottom_centre_arm_m,
             heading_rad: self.heading_rad,
             section_radius_m: radius,
-        })
+        })?;
+        // across the axis `on_hull` has checked it; along it, here
+        hull.check_inside(
+            "bottom_centre_arm_m",
+            self.bottom_centre_arm_m,
+            self.node,
+            geometry.corners(self.bottom_centre_arm_m, self.heading_rad),
+            "a corner of the tank",
+        )?;
+        Ok(device)
     }
 }

@@ -43,6 +43,20 @@ impl RectangularTank {
                 ),
             ));
         }
+        // the sloshing modes are those of a free surface: a full tank has none (its liquid
+        // moves with the hull), and the model would slosh it against its own roof
+        if self.liquid_depth_m == self.height_m {
+            return Err(InvalidField::new(
+                "liquid_depth_m",
+                self.liquid_depth_m,
+                format!(
+                    "the liquid fills the tank (inside height {} m): a full tank has no free \
+                     surface and does not slosh; give a depth below the height, or the \
+                     liquid's mass as a rigid mass on the hull",
+                    self.height_m
+                ),
+            ));
+        }
         Ok(())
     }
 
