@@ -65,7 +65,7 @@ pub fn join_path(prefix: &str, path: &str) -> String {
 /// Longest line of a parser's message as shown, characters.
 const SHOWN_LINE_CHARS: usize = 200;
 
-/// `text` with every line longer than [`SHOWN_LINE_CHARS`] cut there and marked (`… (N more
+/// `text` with every line longer than 200 characters cut there and marked (`… (N more
 /// characters)`): a parser's message quotes the offending line of the file, and a file of one
 /// 200 000-character line filled the terminal. The caret under the quoted line stays aligned
 /// (both are cut at the same column); the message's line and column say where the rest is.
