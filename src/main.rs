@@ -65,6 +65,7 @@ enum Command {
     /// file's `[base.bubble]`); `--charge`,
     /// `--mass`, `--depth`, `--water-depth`, `--retention`, `--retention-of` and `--calibrate`
     /// override its fields when given.
+    #[command(allow_negative_numbers = true)]
     Bubble {
         /// Run config (TOML) whose `[bubble]` section to use, or a study file (`[base.bubble]`).
         #[arg(long, short)]
@@ -563,10 +564,14 @@ fn bubble_section(path: &std::path::Path) -> anyhow::Result<whipsim::bubble::Bub
     ) {
         (Some(v), _) => ("bubble", v.clone()),
         (None, Some(v)) => ("base.bubble", v.clone()),
-        (None, None) => anyhow::bail!(
-            "{}: no [bubble] section (nor a study's [base.bubble])",
-            path.display()
-        ),
+        (None, None) => {
+            return Err(bad_option(
+                "--config",
+                &path.display().to_string(),
+                "has no [bubble] section (nor a study's [base.bubble]): give a config with a \
+                 charge, or --mass and --depth",
+            ))
+        }
     };
     whipsim::bubble::BubbleConfig::deserialize(value).map_err(|e| {
         whipsim::error::ConfigError::Parse {

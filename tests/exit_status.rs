@@ -227,6 +227,20 @@ fn command_line_values_out_of_range_are_bad_input_and_name_the_option() {
         assert_eq!(status, Some(2), "{args:?}: {stderr}");
         assert!(stderr.contains(option), "{args:?}: {stderr}");
     }
+    // a negative mass reaches the check that names it (clap took `-1` for an option), and a
+    // config without a charge is bad input (it was exit 1)
+    let beam = concat!(env!("CARGO_MANIFEST_DIR"), "/studies/uniform_beam.toml");
+    for (args, says) in [
+        (
+            vec!["bubble", "--mass", "-1", "--depth", "50"],
+            "`mass_kg` = -1: must be greater than zero",
+        ),
+        (vec!["bubble", "--config", beam], "has no [bubble] section"),
+    ] {
+        let (status, stderr) = whipsim_in(&dir, &args);
+        assert_eq!(status, Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(says), "{args:?}: {stderr}");
+    }
     // a sweep's point or chunk out of range (a Slurm array task given a wrong index) was a
     // run failure (exit 1)
     let sweep = concat!(
