@@ -128,6 +128,13 @@ impl Scenario {
         let estimate = CostEstimate::of(&config)?;
         limit.check(&estimate)?;
         let mut warnings = Vec::new();
+        if config.bubble.is_none() && config.impulse.is_empty() && config.initial.is_none() {
+            warnings.push(
+                "nothing loads or displaces the hull (no [bubble], no [[impulse]], no [initial]): \
+                 every response of this run stays at zero"
+                    .to_string(),
+            );
+        }
         let grid = config.solver.time_grid();
         if grid.adjusted {
             warnings.push(format!(

@@ -379,6 +379,42 @@ fn beam_config(replace: &[(&str, &str)], append: &str) -> String {
     text + append
 }
 
+/// A run that nothing loads or displaces ran to its end with every response zero and said
+/// nothing on the terminal (the set-up's warnings went to `summary.json` alone): the warning
+/// is said now, and a warning-free run says none.
+#[test]
+fn a_run_without_any_load_is_warned_about_on_the_terminal() {
+    let dir = work_dir("no-load");
+    let unloaded = beam_config(
+        &[(
+            "[[impulse]]\nnode = 19\ndof = \"w\"\npeak_force_n = 1.0e6\nduration_s = 0.01",
+            "",
+        )],
+        "",
+    );
+    for (text, warned) in [(unloaded, true), (beam_config(&[], ""), false)] {
+        std::fs::write(dir.join("beam.toml"), text).expect("write config");
+        let (status, stderr) = whipsim_in(
+            &dir,
+            &[
+                "run",
+                "--config",
+                "beam.toml",
+                "--record",
+                "none",
+                "--no-plots",
+            ],
+        );
+        assert_eq!(status, Some(0), "{stderr}");
+        assert_eq!(
+            stderr.contains("warning: nothing loads or displaces the hull"),
+            warned,
+            "{stderr}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// Refusals that need the hull (an impulse's node, a damping entry, the water's and the
 /// bubble's fields) or the full set-up (an internal device) used to come after the run folder
 /// was created: `recordings/<name>/run-NNNN/summary.json` was left holding only the error,

@@ -265,6 +265,9 @@ pub fn run_study_file(args: &StudyArgs, file: &StudyFile) -> anyhow::Result<()> 
     } else {
         println!("{}", table(&ok));
         for o in &ok {
+            for w in &o.summary.warnings {
+                eprintln!("  {:<24} warning: {w}", o.summary.name);
+            }
             println!(
                 "  {:<24} {} — {} Newton solves, {:.2} s",
                 o.summary.name,

@@ -137,6 +137,10 @@ pub struct CaseSummary {
     pub peak_vertical_velocity_m_per_s: Vec<(f64, f64)>,
     /// Warnings and model notes.
     pub notes: Vec<String>,
+    /// The set-up's warnings alone (Δt adjusted to the duration, a bubble minimum too sharp for
+    /// Δt, loads that stop early, nothing that loads the hull): also in `notes`, and said on the
+    /// terminal.
+    pub warnings: Vec<String>,
     /// Where the recordings are.
     pub recording_dir: Option<String>,
     /// Why the case did not complete (`None` when it did).
@@ -318,7 +322,8 @@ pub fn run_case(
     });
     let velocity_nodes: Vec<usize> = stations.iter().map(|&x| hull.nearest_node(x)).collect();
     let id_start = identification_start(header, &scenario);
-    let mut notes = scenario.warnings.clone();
+    let warnings = scenario.warnings.clone();
+    let mut notes = warnings.clone();
     notes.extend(scenario.system.notes());
     let dof_names = scenario.system.dof_names().to_vec();
     let (mut analysis, hull, _dry, _config) = scenario
@@ -513,6 +518,7 @@ pub fn run_case(
             .map(|(&n, &v)| (hull.node_x()[n], v))
             .collect(),
         notes,
+        warnings,
         recording_dir,
         failure: super::failure::CaseFailure::from_report(&report),
     };
