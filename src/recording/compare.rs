@@ -71,14 +71,65 @@ impl Comparison {
                 g.group, g.channels, g.peak_a, g.peak_difference, g.rms_difference, worst
             ));
         }
-        if !self.only_in_a.is_empty() {
-            out.push_str(&format!("\nonly in a: {}\n", self.only_in_a.join(", ")));
-        }
-        if !self.only_in_b.is_empty() {
-            out.push_str(&format!("\nonly in b: {}\n", self.only_in_b.join(", ")));
+        for (which, channels) in [("a", &self.only_in_a), ("b", &self.only_in_b)] {
+            if !channels.is_empty() {
+                out.push_str(&format!("\nonly in {which}: {}", channel_summary(channels)));
+            }
         }
         out
     }
+}
+
+/// Most groups listed by [`channel_summary`]; the rest are counted.
+const LISTED_GROUPS: usize = 24;
+/// Most labels shown per group by [`channel_summary`].
+const SHOWN_LABELS: usize = 3;
+
+/// Channels (`group:label`) in a few lines: counted per group of their first two path
+/// components (`forces/tank_fwd`, `state/displacement`), each with its first labels. Two runs
+/// of different studies differ by thousands of channels, which were one line of 100 kB.
+fn channel_summary(channels: &[String]) -> String {
+    let mut groups: std::collections::BTreeMap<String, Vec<String>> = Default::default();
+    for channel in channels {
+        let (group, label) = channel.split_once(':').unwrap_or((channel.as_str(), ""));
+        let parts: Vec<&str> = group.splitn(3, '/').collect();
+        let prefix = parts[..parts.len().min(2)].join("/");
+        // what follows the prefix, with the label unless the path already ends with it
+        let rest = parts.get(2).copied().unwrap_or("");
+        let shown = match (rest.is_empty(), label.is_empty() || rest.ends_with(label)) {
+            (true, _) => label.to_string(),
+            (false, true) => rest.to_string(),
+            (false, false) => format!("{rest}:{label}"),
+        };
+        groups.entry(prefix).or_default().push(shown);
+    }
+    let mut out = format!(
+        "{} channel(s) in {} group(s)\n",
+        channels.len(),
+        groups.len()
+    );
+    for (group, labels) in groups.iter().take(LISTED_GROUPS) {
+        let mut shown: Vec<&str> = labels
+            .iter()
+            .take(SHOWN_LABELS)
+            .map(String::as_str)
+            .collect();
+        if labels.len() > SHOWN_LABELS {
+            shown.push("…");
+        }
+        out.push_str(&format!(
+            "- {group}: {} ({})\n",
+            labels.len(),
+            shown.join(", ")
+        ));
+    }
+    if groups.len() > LISTED_GROUPS {
+        out.push_str(&format!(
+            "- … and {} more group(s)\n",
+            groups.len() - LISTED_GROUPS
+        ));
+    }
+    out
 }
 
 /// Every `(group, label)` of the step-rate channels of both runs, numbered once: a step's
@@ -447,5 +498,41 @@ mod tests {
             let body = query.trim_end_matches("/**");
             assert!(!body.contains('*'), "{query}");
         }
+    }
+}
+
+#[cfg(test)]
+mod summary_tests {
+    use super::channel_summary;
+
+    #[test]
+    fn thousands_of_channels_only_in_one_run_are_counted_per_group_in_a_few_lines() {
+        let mut channels = Vec::new();
+        for tank in ["tank_aft", "tank_fwd"] {
+            for mode in 1..=300 {
+                channels.push(format!("forces/{tank}/spring/w:node{mode:03}"));
+                channels.push(format!(
+                    "diagnostics/{tank}/mode{mode}_force_n:mode{mode}_force_n"
+                ));
+            }
+        }
+        channels.push("bubble/centre:x".to_string());
+        let shown = channel_summary(&channels);
+        assert!(shown.len() < 2_000, "{} bytes:\n{shown}", shown.len());
+        let lines: Vec<&str> = shown.lines().collect();
+        assert_eq!(lines[0], "1201 channel(s) in 5 group(s)");
+        assert_eq!(lines[1], "- bubble/centre: 1 (x)");
+        assert_eq!(
+            lines[2],
+            "- diagnostics/tank_aft: 300 (mode1_force_n, mode2_force_n, mode3_force_n, …)"
+        );
+        assert_eq!(
+            lines[4],
+            "- forces/tank_aft: 300 (spring/w:node001, spring/w:node002, spring/w:node003, …)"
+        );
+        // past the listed groups, a count
+        let many: Vec<String> = (0..100).map(|g| format!("group{g:03}/x:y")).collect();
+        let shown = channel_summary(&many);
+        assert!(shown.ends_with("- … and 76 more group(s)\n"), "{shown}");
     }
 }
