@@ -241,6 +241,33 @@ fn command_line_values_out_of_range_are_bad_input_and_name_the_option() {
         assert_eq!(status, Some(2), "{args:?}: {stderr}");
         assert!(stderr.contains(says), "{args:?}: {stderr}");
     }
+    // a sweep file given to `run` or `config`, a study file or run config given to `sweep`:
+    // each is named for what it is, with the command that runs it (the parser said "unknown
+    // field `sweep`" / "`study`" and no more)
+    let studies = concat!(env!("CARGO_MANIFEST_DIR"), "/studies");
+    let sweep_file = format!("{studies}/sweeps/standoff_depth.toml");
+    let study_file = format!("{studies}/bubble_pulse.toml");
+    let config_file = format!("{studies}/uniform_beam.toml");
+    for (args, says) in [
+        (
+            vec!["run", "--config", &sweep_file, "--record", "none"],
+            "is a sweep file ([sweep] and [[parameter]]): run it with `whipsim sweep",
+        ),
+        (vec!["config", "--config", &sweep_file], "is a sweep file"),
+        (
+            vec!["sweep", &study_file, "--check"],
+            "this is a study file: run it with `whipsim run --config",
+        ),
+        (
+            vec!["sweep", &config_file, "--check"],
+            "if this is a run config, run it with `whipsim run --config",
+        ),
+    ] {
+        let (status, stderr) = whipsim_in(&dir, &args);
+        assert_eq!(status, Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(says), "{args:?}: {stderr}");
+    }
+    assert!(!dir.join("recordings").exists());
     // a sweep's point or chunk out of range (a Slurm array task given a wrong index) was a
     // run failure (exit 1)
     let sweep = concat!(
@@ -703,6 +730,20 @@ fn an_unreadable_archive_is_bad_input_to_replay_export_and_compare() {
         assert_eq!(status, Some(2), "{args:?}: {stderr}");
         assert!(stderr.contains("whipsim recover"), "{args:?}: {stderr}");
     }
+    // a study's run folder instead of one of its case folders: the cases it holds are named
+    let run = "recordings/uniform_beam/run-0001";
+    for args in [
+        vec!["replay", "--rrd", "out.rrd", run],
+        vec!["export", "--format", "csv", "--out", "out.csv", run],
+        vec!["compare", run, case, "--rrd", "out.rrd"],
+    ] {
+        let (status, stderr) = whipsim_in(&dir, &args);
+        assert_eq!(status, Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains("this folder holds the case(s) run: give one, as `recordings/uniform_beam/run-0001/run`"),
+            "{args:?}: {stderr}"
+        );
+    }
     // files that are no whipsim archive at all, each said so in words: a text file of 6 bytes
     // (it was `Invalid argument (os error 22)`, exit 1 from replay and 2 from export), an empty
     // file, random bytes, and a valid MCAP file of no whipsim run (what `recover` makes of an
@@ -731,6 +772,11 @@ fn an_unreadable_archive_is_bad_input_to_replay_export_and_compare() {
             "not an MCAP file: the file ends after 5 bytes",
         ),
         ("foreign.mcap", empty_mcap, "not a whipsim recording"),
+        (
+            "run.rrd",
+            b"RRF2\0\0\0\0rest of a Rerun recording".to_vec(),
+            "it is a Rerun recording (.rrd): open it with `rerun <file>`",
+        ),
     ] {
         std::fs::write(dir.join(name), bytes).expect("write");
         for args in [

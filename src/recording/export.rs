@@ -46,7 +46,7 @@ impl ExportFormat {
 #[derive(Debug, thiserror::Error)]
 pub enum ExportError {
     /// The run folder has no `run.mcap`.
-    #[error("{}: no {MCAP_FILE} here (give a case folder or its run.mcap)", path.display())]
+    #[error("{}: no {MCAP_FILE} here (give a case folder or its run.mcap){}", path.display(), cases_hint(path))]
     NoRecording {
         /// The path given.
         path: PathBuf,
@@ -128,6 +128,28 @@ pub fn mcap_path(run: &Path) -> Result<PathBuf, ExportError> {
         Err(ExportError::NoRecording {
             path: run.to_path_buf(),
         })
+    }
+}
+
+/// For a folder that holds case folders (a study's run folder, `run-0001/`): which cases it
+/// holds, to give one of. Empty otherwise.
+fn cases_hint(path: &Path) -> String {
+    let Ok(entries) = std::fs::read_dir(path) else {
+        return String::new();
+    };
+    let mut cases: Vec<String> = entries
+        .flatten()
+        .filter(|e| e.path().join(MCAP_FILE).is_file())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    cases.sort();
+    match cases.first() {
+        None => String::new(),
+        Some(first) => format!(
+            "; this folder holds the case(s) {}: give one, as `{}`",
+            cases.join(", "),
+            path.join(first).display()
+        ),
     }
 }
 

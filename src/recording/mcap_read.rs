@@ -77,7 +77,11 @@ fn require_mcap_magic(path: &Path) -> Result<(), RecordingError> {
     if head[..] == mcap::MAGIC[..] {
         return Ok(());
     }
-    let why = if head.is_empty() {
+    let why = if head.starts_with(b"RRF2") {
+        "it is a Rerun recording (.rrd): open it with `rerun <file>`; replay, export and \
+         compare read the run's archive, the run.mcap beside it"
+            .to_string()
+    } else if head.is_empty() {
         "the file is empty".to_string()
     } else if mcap::MAGIC.starts_with(&head) {
         format!("the file ends after {} bytes", head.len())

@@ -169,6 +169,8 @@ pub enum FileKind {
     Budget,
     /// A measured comparison: `measured_csv = ...`.
     Comparison,
+    /// A parameter sweep: `[sweep]`, `[[parameter]]` (run by `whipsim sweep`, not `run`).
+    Sweep,
     /// A plain run config.
     RunConfig,
 }
@@ -181,6 +183,7 @@ impl FileKind {
             Ok(t) if t.contains_key("study") && t.contains_key("base") => FileKind::Study,
             Ok(t) if t.contains_key("studies") => FileKind::Budget,
             Ok(t) if t.contains_key("measured_csv") => FileKind::Comparison,
+            Ok(t) if t.contains_key("sweep") && t.contains_key("parameter") => FileKind::Sweep,
             _ => FileKind::RunConfig,
         }
     }
@@ -238,7 +241,22 @@ pub fn run_file(
         }
         FileKind::Budget => super::budget::budget_run(args, text, path, embedded),
         FileKind::Comparison => super::comparison::comparison_run(args, text, path, embedded),
+        FileKind::Sweep => Err(sweep_file_refused(source_name)),
     }
+}
+
+/// A sweep file given where a run config or study was expected: bad input, with the command
+/// that runs it (the parser said "unknown field `sweep`" at its first line).
+fn sweep_file_refused(source_name: &str) -> anyhow::Error {
+    crate::error::InvalidField::new(
+        "--config",
+        source_name,
+        format!(
+            "is a sweep file ([sweep] and [[parameter]]): run it with `whipsim sweep \
+             {source_name}`, or check it with `whipsim sweep {source_name} --check`"
+        ),
+    )
+    .into()
 }
 
 /// Every resolved case of a file, as TOML (`whipsim config`): a study's cases one after the
@@ -264,6 +282,7 @@ pub fn resolved_configs(text: &str, source_name: &str) -> anyhow::Result<String>
             config.validate()?;
             Ok(config.to_toml())
         }
+        FileKind::Sweep => Err(sweep_file_refused(source_name)),
         FileKind::Budget | FileKind::Comparison => anyhow::bail!(
             "{source_name} is not a run config but a list of studies: `whipsim config --config studies/<study>.toml` prints a study's cases"
         ),

@@ -151,9 +151,23 @@ pub struct SweepFile {
 impl SweepFile {
     /// Parses a sweep file; `source_name` is used in messages.
     pub fn from_toml(text: &str, source_name: &str) -> Result<Self, SweepError> {
-        toml::from_str(text).map_err(|e| SweepError::Parse {
-            source_name: source_name.to_string(),
-            message: e.to_string(),
+        toml::from_str(text).map_err(|e| {
+            // a study or a run config given to `sweep`: say what it is and what runs it
+            let hint = match text.parse::<toml::Table>() {
+                Ok(t) if !t.contains_key("sweep") && t.contains_key("study") => format!(
+                    "\n(this is a study file: run it with `whipsim run --config {source_name}`; a \
+                     sweep file has [sweep], [base] study = … and [[parameter]]s)"
+                ),
+                Ok(t) if !t.contains_key("sweep") => format!(
+                    "\n(no [sweep] table: if this is a run config, run it with `whipsim run \
+                     --config {source_name}`)"
+                ),
+                _ => String::new(),
+            };
+            SweepError::Parse {
+                source_name: source_name.to_string(),
+                message: format!("{e}{hint}"),
+            }
         })
     }
 
