@@ -84,8 +84,21 @@ fn every_shipped_toml_is_recognised_and_resolves() {
                 let (study, _) = EMBEDDED.study(t["study"].as_str().unwrap(), None).unwrap();
                 assert_eq!(FileKind::of(&study), FileKind::Study);
             }
+            FileKind::Sweep => unreachable!("{name}: the sweeps are in studies/sweeps/"),
         }
     }
+    // the shipped sweep is a sweep, which `whipsim run` and `config` refuse with the command
+    // that runs it
+    let sweep = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/studies/sweeps/standoff_depth.toml"
+    ))
+    .unwrap();
+    assert_eq!(FileKind::of(&sweep), FileKind::Sweep);
+    assert!(resolved_configs(&sweep, "standoff_depth.toml")
+        .unwrap_err()
+        .to_string()
+        .contains("run it with `whipsim sweep standoff_depth.toml`"));
 }
 
 #[test]
