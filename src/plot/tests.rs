@@ -11,10 +11,24 @@ fn decay(t: &[f64], amplitude: f64, zeta: f64, f: f64) -> Vec<f64> {
         .collect()
 }
 
-fn out(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("whipsim-plot-tests-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir.join(name)
+/// A figure file in the temporary folder, removed when dropped (every run of the tests left a
+/// folder of figures behind).
+struct Scratch(std::path::PathBuf);
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}
+
+impl AsRef<std::path::Path> for Scratch {
+    fn as_ref(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+fn out(name: &str) -> Scratch {
+    Scratch(std::env::temp_dir().join(format!("whipsim-plot-tests-{}-{name}", std::process::id())))
 }
 
 fn png_size(bytes: &[u8]) -> (u32, u32) {
@@ -48,7 +62,7 @@ fn the_x_axis_ends_at_the_data_and_both_formats_are_written() {
     assert!(svg.len() < 200_000, "{} bytes", svg.len());
     let png = out("modal.png");
     plot.write(&png).expect("PNG written");
-    let bytes = std::fs::read(&png).expect("readable");
+    let bytes = std::fs::read(&png.0).expect("readable");
     assert_eq!(png_size(&bytes), (1000, 400));
     assert!(bytes.len() > 10_000);
     plot.write(out("modal.svg")).expect("SVG written");
