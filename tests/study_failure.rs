@@ -69,7 +69,7 @@ fn a_failing_case_is_told_in_one_line_with_its_flight_record() {
     assert!(failure
         .hint
         .as_deref()
-        .is_some_and(|h| h.contains("regularisation")));
+        .is_some_and(|h| h.contains("damping[0].regularisation, 1e-9 here")));
     assert!(!line.contains('\n'));
     assert!(line.starts_with("case sticky failed at step 1 (t = 0.0005 s): "));
 

@@ -96,7 +96,7 @@ impl FailureReason {
     pub fn hint(&self) -> Option<&'static str> {
         match self {
             FailureReason::NotConverged(_) => Some(
-                "try a smaller Δt (solver.dt_s), a larger friction regularisation (damping[].regularisation), or full Newton (solver.newton.method = \"full\")",
+                "try a smaller Δt (solver.dt_s), or full Newton (solver.newton.method = \"full\")",
             ),
             FailureReason::NonFinite { .. } => Some(
                 "the integration blew up: try a smaller Δt, or Newmark γ = ½, β = ¼ (unconditionally stable)",

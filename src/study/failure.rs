@@ -7,6 +7,33 @@
 use crate::solver::{RunReport, StepFailure};
 use std::path::{Path, PathBuf};
 
+/// What to try when Newton did not converge in a run of `config`: a smaller Δt (with the
+/// run's), a larger regularisation of each Coulomb friction entry, full Newton unless the run
+/// used it.
+pub fn not_converged_hint(config: &crate::config::RunConfig) -> String {
+    let mut tries = vec![format!(
+        "a smaller Δt (solver.dt_s, {} s here)",
+        crate::error::number(config.solver.dt_s)
+    )];
+    for (i, d) in config.damping.iter().enumerate() {
+        if let crate::damping::DampingConfig::Coulomb { regularisation, .. } = d {
+            tries.push(format!(
+                "a larger friction regularisation (damping[{i}].regularisation, {regularisation:e} \
+                 here)"
+            ));
+        }
+    }
+    if config.solver.newton.method != crate::solver::NewtonMethod::Full {
+        tries.push("full Newton (solver.newton.method = \"full\")".to_string());
+    }
+    let last = tries.pop().unwrap_or_default();
+    if tries.is_empty() {
+        format!("try {last}")
+    } else {
+        format!("try {}, or {last}", tries.join(", "))
+    }
+}
+
 /// Why a case did not complete, in the words of the summary (`summary.json`, `case.failure`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct CaseFailure {
@@ -29,7 +56,25 @@ pub struct CaseFailure {
 }
 
 impl CaseFailure {
-    /// The failure of a run that did not complete (`None` for a completed run).
+    /// The failure of the run of `config` that did not complete (`None` for a completed
+    /// run); the hint is the solver's, fitted to the config: a Newton iteration that did not
+    /// converge is told to try a smaller Δt (with the run's), full Newton unless the run used
+    /// it, and a larger regularisation of each Coulomb friction entry the run has (it named
+    /// friction in every run before, with or without friction).
+    pub fn of_run(report: &RunReport, config: &crate::config::RunConfig) -> Option<Self> {
+        let mut failure = Self::from_report(report)?;
+        let not_converged = report
+            .failure
+            .as_ref()
+            .is_some_and(|f| matches!(f.reason, crate::solver::FailureReason::NotConverged(_)));
+        if not_converged {
+            failure.hint = Some(not_converged_hint(config));
+        }
+        Some(failure)
+    }
+
+    /// The failure of a run that did not complete (`None` for a completed run), with the
+    /// solver's own hint.
     pub fn from_report(report: &RunReport) -> Option<Self> {
         if report.status == "completed" {
             return None;
@@ -205,5 +250,45 @@ mod tests {
         assert_eq!(seconds(0.0005), "0.0005");
         assert_eq!(seconds(1.5), "1.5");
         assert_eq!(seconds(2.0), "2");
+    }
+}
+
+#[cfg(test)]
+mod hint_tests {
+    use super::not_converged_hint;
+    use crate::config::RunConfig;
+
+    fn config(extra: &str) -> RunConfig {
+        let text = format!(
+            "name = \"h\"\n{extra}\n[hull]\npreset = \"default_submarine\"\n[solver]\ndt_s = 5.0e-4\n\
+             duration_s = 0.01\n"
+        );
+        RunConfig::from_toml(&text, "hint.toml").expect("parses")
+    }
+
+    #[test]
+    fn the_hint_names_what_the_run_has() {
+        // no friction: nothing about a regularisation (every hint named one before)
+        assert_eq!(
+            not_converged_hint(&config("")),
+            "try a smaller Δt (solver.dt_s, 0.0005 s here), or full Newton \
+             (solver.newton.method = \"full\")"
+        );
+        let friction = "damping = [{ kind = \"modal\", zeta = 0.01 }, { kind = \"coulomb\", \
+                        regularisation = 1.0e-9, joints = [{ element = 8, motion = \"vertical\", \
+                        friction = 5.0e7 }] }]";
+        assert_eq!(
+            not_converged_hint(&config(friction)),
+            "try a smaller Δt (solver.dt_s, 0.0005 s here), a larger friction regularisation \
+             (damping[1].regularisation, 1e-9 here), or full Newton (solver.newton.method = \
+             \"full\")"
+        );
+        // a run with full Newton already is not told to use it
+        let mut full = config("");
+        full.solver.newton.method = crate::solver::NewtonMethod::Full;
+        assert_eq!(
+            not_converged_hint(&full),
+            "try a smaller Δt (solver.dt_s, 0.0005 s here)"
+        );
     }
 }

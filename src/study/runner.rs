@@ -520,7 +520,7 @@ pub fn run_case(
         notes,
         warnings,
         recording_dir,
-        failure: super::failure::CaseFailure::from_report(&report),
+        failure: super::failure::CaseFailure::of_run(&report, &case.config),
     };
     if let (Some(cf), Some(text), None) = (summary.failure.as_mut(), how_far, &report.failure) {
         // no failing step (a recording failed): the terminal line says how far the run got
