@@ -247,8 +247,8 @@ fn unknown_fields_and_wrong_types_are_refused() {
     }
 }
 
-/// Station lists: fewer than two stations, stations out of order, a bad property of one
-/// station, more than one hull description, none.
+/// Station lists: fewer than two stations, stations out of order or 1 nm apart, a bad property
+/// of one station, more than one hull description, none.
 #[test]
 fn bad_station_lists_are_refused() {
     let station = |x: &str, mass: &str| {
@@ -274,6 +274,20 @@ fn bad_station_lists_are_refused() {
                 station("5.0", "39447.0")
             ),
             vec!["hull.stations[2].x_m", "5", "increasing x"],
+        ),
+        // a station 1 nm from the one before it (a 70 m hull failed to converge at step 2)
+        (
+            format!(
+                "{header}{}{}{}",
+                station("0.0", "39447.0"),
+                station("1.0e-9", "39447.0"),
+                station("70.0", "39447.0")
+            ),
+            vec![
+                "hull.stations[1].x_m",
+                "element 0 (stations 0 to 1) is 1e-9 m long",
+                "written twice, or a typo",
+            ],
         ),
         (
             format!(

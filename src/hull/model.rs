@@ -6,6 +6,10 @@ use crate::dof::{hull_dof, NodeDof, DOFS_PER_NODE};
 use crate::error::ConfigError;
 use crate::linalg::SymmetricBandMatrix;
 
+/// Shortest element accepted, as a fraction of the hull's length: shorter ones make the
+/// stiffness ill-conditioned past what Newton converges on (measured: 1e-6 m in a 70 m hull runs,
+/// 1e-9 m fails at step 2) and are never meant.
+const SHORTEST_ELEMENT_FRACTION: f64 = 1e-6;
 /// Internal loads at one hull station, from the elastic element end forces.
 ///
 /// Sign: the resultant the forward part of the hull exerts on the aft part across the section
@@ -88,6 +92,25 @@ impl Hull {
                     stations[i].x_m,
                     format!(
                         "stations must be ordered by increasing x: element length {length} m is not positive"
+                    ),
+                ));
+            }
+        }
+        // an element of a millionth of the hull's length is a station written twice or a typo
+        // (a 1e-9 m element in a 70 m hull made step 2 fail to converge, with no word of why)
+        let overall = stations[stations.len() - 1].x_m - stations[0].x_m;
+        for i in 1..stations.len() {
+            let length = stations[i].x_m - stations[i - 1].x_m;
+            if length < SHORTEST_ELEMENT_FRACTION * overall {
+                return Err(ConfigError::invalid(
+                    format!("hull.stations[{i}].x_m"),
+                    stations[i].x_m,
+                    format!(
+                        "element {} (stations {} to {i}) is {length:e} m long, under {:e} of the \
+                         hull's {overall} m: a station written twice, or a typo?",
+                        i - 1,
+                        i - 1,
+                        SHORTEST_ELEMENT_FRACTION
                     ),
                 ));
             }
