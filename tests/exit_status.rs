@@ -268,6 +268,29 @@ fn command_line_values_out_of_range_are_bad_input_and_name_the_option() {
         assert!(stderr.contains(says), "{args:?}: {stderr}");
     }
     assert!(!dir.join("recordings").exists());
+    // a sweep whose base names a run config as its study, or a study as its config
+    for (base, says) in [
+        (
+            format!("study = \"{config_file}\""),
+            "is not a study file (no [study] and [base] tables): a run config is given as `config = …`",
+        ),
+        (
+            format!("config = \"{study_file}\""),
+            "is a study file ([study], [base], [[case]]): give it as `study = …`",
+        ),
+    ] {
+        std::fs::write(
+            dir.join("mixed.toml"),
+            format!(
+                "[sweep]\nname = \"mixed\"\n[base]\n{base}\n[[parameter]]\npath = \"solver.dt_s\"\n\
+                 name = \"dt\"\nvalues = [1.0e-3]\n"
+            ),
+        )
+        .expect("write");
+        let (status, stderr) = whipsim_in(&dir, &["sweep", "mixed.toml", "--check"]);
+        assert_eq!(status, Some(2), "{base}: {stderr}");
+        assert!(stderr.contains(says), "{base}: {stderr}");
+    }
     // a sweep's point or chunk out of range (a Slurm array task given a wrong index) was a
     // run failure (exit 1)
     let sweep = concat!(

@@ -87,7 +87,9 @@ fn slurm_array_gives_the_numbers_of_a_local_run() {
     let root = std::env::var_os("WHIPSIM_SLURM_TEST_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(std::env::temp_dir);
-    let dir = root.join(format!("whipsim-slurm-{}", std::process::id()));
+    // a space and a quote in the path: sbatch split the unquoted `#SBATCH --output=` at the
+    // space and refused the script ("Invalid directive found in batch script")
+    let dir = root.join(format!("whipsim slurm 'check' {}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("base.toml"), BASE).unwrap();

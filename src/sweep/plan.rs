@@ -124,12 +124,30 @@ fn base_of(file: &SweepFile, dir: &Path) -> Result<(RunConfig, StudyHeader), Swe
                 ));
             }
             let path = dir.join(config);
-            let cfg = RunConfig::from_toml(&read(&path)?, &path.display().to_string())?;
+            let text = read(&path)?;
+            if crate::study::FileKind::of(&text) == crate::study::FileKind::Study {
+                return Err(SweepError::invalid(
+                    "base.config",
+                    config,
+                    "is a study file ([study], [base], [[case]]): give it as `study = …` (with \
+                     `case = …` to choose a case)",
+                ));
+            }
+            let cfg = RunConfig::from_toml(&text, &path.display().to_string())?;
             Ok((cfg, header))
         }
         (None, Some(study)) => {
             let path = dir.join(study);
-            let study = StudyFile::from_toml(&read(&path)?, &path.display().to_string())?;
+            let text = read(&path)?;
+            if crate::study::FileKind::of(&text) != crate::study::FileKind::Study {
+                return Err(SweepError::invalid(
+                    "base.study",
+                    study,
+                    "is not a study file (no [study] and [base] tables): a run config is given \
+                     as `config = …`",
+                ));
+            }
+            let study = StudyFile::from_toml(&text, &path.display().to_string())?;
             let cases = study.cases()?;
             let case = match &file.base.case {
                 Some(name) => cases.into_iter().find(|c| &c.name == name).ok_or_else(|| {

@@ -108,6 +108,19 @@ pub fn script(job: &ArrayJob, options: &SlurmOptions) -> Result<String, SweepErr
         }
     }
     let logs = job.sweep_dir.join("slurm");
+    // the folder goes into `#SBATCH --output="…"` and a comment line: sbatch splits an unquoted
+    // directive at spaces ("Invalid directive found in batch script: with" for a folder `dir
+    // with space`), reads `%` as a file-name pattern, and a control character (a newline) would
+    // end the comment and start a shell line
+    let logs_text = logs.display().to_string();
+    if logs_text.contains(|c: char| c == '"' || c == '%' || c.is_control()) {
+        return Err(SweepError::invalid(
+            "--out",
+            job.sweep_dir.display(),
+            "the sweep folder's path holds a `\"`, a `%` or a control character, which a Slurm \
+             job script cannot carry (`%` is a file-name pattern to Slurm): choose another --out",
+        ));
+    }
     let mut s = String::new();
     s.push_str("#!/bin/bash\n");
     s.push_str(&format!(
@@ -129,7 +142,7 @@ pub fn script(job: &ArrayJob, options: &SlurmOptions) -> Result<String, SweepErr
         array_spec(&job.tasks)
     ));
     s.push_str("#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n");
-    s.push_str(&format!("#SBATCH --output={}/%A_%a.out\n", logs.display()));
+    s.push_str(&format!("#SBATCH --output=\"{logs_text}/%A_%a.out\"\n"));
     if let Some(p) = &options.partition {
         s.push_str(&format!("#SBATCH --partition={p}\n"));
     }
@@ -252,5 +265,31 @@ mod tests {
             ..Default::default()
         };
         assert!(script(&job, &bad).is_err());
+        // the log folder quoted in its directive (a space split it); a `%`, a `"` or a newline
+        // in the folder refused, naming --out
+        let spaced = ArrayJob {
+            sweep_dir: "/w/my out/s".into(),
+            ..job.clone()
+        };
+        let s = script(&spaced, &opts).unwrap();
+        assert!(
+            s.contains("#SBATCH --output=\"/w/my out/s/slurm/%A_%a.out\"\n"),
+            "{s}"
+        );
+        for bad in ["/w/100%/s", "/w/a\"b/s", "/w/a\nrm -rf x/s"] {
+            let e = script(
+                &ArrayJob {
+                    sweep_dir: bad.into(),
+                    ..job.clone()
+                },
+                &opts,
+            )
+            .unwrap_err()
+            .to_string();
+            assert!(
+                e.contains("`--out`") && e.contains("cannot carry"),
+                "{bad}: {e}"
+            );
+        }
     }
 }
