@@ -396,9 +396,22 @@ fn default_name() -> String {
 impl RunConfig {
     /// Parses a TOML text; `source_name` is used in messages.
     pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ConfigError> {
-        toml::from_str(text).map_err(|e| ConfigError::Parse {
-            source_name: source_name.to_string(),
-            message: e.to_string(),
+        toml::from_str(text).map_err(|e| {
+            // `whipsim config` of a study lists every case one after the other: not one config
+            let listed = text.matches("\n# ===== study ").count()
+                + usize::from(text.starts_with("# ===== study "));
+            let hint = if listed > 1 {
+                format!(
+                    "\n(this is `whipsim config`'s listing of {listed} cases: keep one case, from \
+                     its `# ===== study` line to the next, or run the study file itself)"
+                )
+            } else {
+                String::new()
+            };
+            ConfigError::Parse {
+                source_name: source_name.to_string(),
+                message: format!("{e}{hint}"),
+            }
         })
     }
 

@@ -268,6 +268,18 @@ fn command_line_values_out_of_range_are_bad_input_and_name_the_option() {
         assert!(stderr.contains(says), "{args:?}: {stderr}");
     }
     assert!(!dir.join("recordings").exists());
+    // `whipsim config`'s listing of a study's cases, saved and run as one config
+    let listing = Command::new(env!("CARGO_BIN_EXE_whipsim"))
+        .arg("config")
+        .output()
+        .expect("whipsim config");
+    std::fs::write(dir.join("listing.toml"), &listing.stdout).expect("write");
+    let (status, stderr) = whipsim_in(&dir, &["run", "--config", "listing.toml"]);
+    assert_eq!(status, Some(2), "{stderr}");
+    assert!(
+        stderr.contains("this is `whipsim config`'s listing of 6 cases: keep one case"),
+        "{stderr}"
+    );
     // a sweep whose base names a run config as its study, or a study as its config
     for (base, says) in [
         (
