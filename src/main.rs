@@ -172,6 +172,18 @@ fn load(config: &Option<PathBuf>) -> Result<RunConfig> {
         ),
         None => (DEFAULT_STUDY.to_string(), "<embedded default>".to_string()),
     };
+    use whipsim::study::FileKind;
+    match FileKind::of(&text) {
+        FileKind::Study | FileKind::RunConfig => {}
+        other => {
+            let what = match other {
+                FileKind::Sweep => "a sweep file: give its base (`[base] study` or `config`)",
+                FileKind::Budget => "the damping budget, a list of studies: give one of them",
+                _ => "a measured comparison: give the study it names",
+            };
+            return Err(bad_option("--config", &name, format!("is {what}")));
+        }
+    }
     if is_study(&text) {
         let study = StudyFile::from_toml(&text, &name)?;
         let case = study
