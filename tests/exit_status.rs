@@ -255,6 +255,10 @@ fn command_line_values_out_of_range_are_bad_input_and_name_the_option() {
         ),
         (vec!["config", "--config", &sweep_file], "is a sweep file"),
         (
+            vec!["modes", "--config", &sweep_file],
+            "is a sweep file: give its base",
+        ),
+        (
             vec!["sweep", &study_file, "--check"],
             "this is a study file: run it with `whipsim run --config",
         ),
