@@ -197,6 +197,23 @@ fn command_line_values_out_of_range_are_bad_input_and_name_the_option() {
         );
         assert!(!dir.join("recordings").exists(), "{args:?} wrote nothing");
     }
+    // `--spawn` with no viewer on PATH: refused before any folder (a study made its run folder
+    // and failed every case with Rerun's own message)
+    let empty_path = dir.join("no-viewer-here");
+    std::fs::create_dir_all(&empty_path).expect("folder");
+    let out = Command::new(env!("CARGO_BIN_EXE_whipsim"))
+        .args(["run", "--spawn", "--record", "summary"])
+        .env("PATH", &empty_path)
+        .current_dir(&dir)
+        .output()
+        .expect("whipsim starts");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("`--spawn` = rerun: no `rerun` viewer executable on PATH"),
+        "{stderr}"
+    );
+    assert!(!dir.join("recordings").exists(), "--spawn wrote nothing");
     // a file that cannot be read is bad input for every command that reads one
     for args in [
         vec!["config", "--config", "missing.toml"],

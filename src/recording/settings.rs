@@ -269,6 +269,16 @@ impl RecordingSettings {
     /// default URL), before any run starts: a run does not block on a missing viewer, and a
     /// study does not create its run folder for a stream that cannot be opened.
     pub fn check_viewer(&self) -> Result<(), RecordingError> {
+        if self.spawn && !on_path("rerun") {
+            // a study ran on, made its run folder and failed every case with Rerun's message
+            return Err(RecordingError::InvalidSetting(InvalidField::new(
+                "--spawn",
+                "rerun",
+                "no `rerun` viewer executable on PATH: install the one of this version \
+                 (`pip3 install rerun-sdk==0.36.3`, or `cargo binstall rerun-cli@0.36.3`), or \
+                 record without --spawn and open the run's .rrd later",
+            )));
+        }
         match self.connect.as_deref() {
             None => Ok(()),
             Some("") => super::rerun_stream::viewer_listening(rerun::DEFAULT_CONNECT_URL),
@@ -330,4 +340,15 @@ mod tests {
         .validate()
         .is_err());
     }
+}
+
+/// Whether an executable file `name` is in a folder of `PATH`.
+fn on_path(name: &str) -> bool {
+    use std::os::unix::fs::PermissionsExt;
+    std::env::var_os("PATH").is_some_and(|path| {
+        std::env::split_paths(&path).any(|dir| {
+            std::fs::metadata(dir.join(name))
+                .is_ok_and(|m| m.is_file() && m.permissions().mode() & 0o111 != 0)
+        })
+    })
 }
