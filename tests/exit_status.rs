@@ -66,7 +66,7 @@ fn run_study_toml(dir: &std::path::Path) -> (Option<i32>, String) {
 }
 
 /// `whipsim run --config beam.toml --record LEVEL --no-plots` in `dir`, which must succeed.
-fn record_beam(dir: &std::path::Path, level: &str) {
+fn record_beam(dir: &std::path::Path, level: &str) -> String {
     let (status, stderr) = whipsim_in(
         dir,
         &[
@@ -79,6 +79,7 @@ fn record_beam(dir: &std::path::Path, level: &str) {
         ],
     );
     assert_eq!(status, Some(0), "{stderr}");
+    stderr
 }
 
 /// `whipsim ARGS` in `dir`: its exit status and standard error.
@@ -477,18 +478,7 @@ fn a_run_without_any_load_is_warned_about_on_the_terminal() {
     );
     for (text, warned) in [(unloaded, true), (beam_config(&[], ""), false)] {
         std::fs::write(dir.join("beam.toml"), text).expect("write config");
-        let (status, stderr) = whipsim_in(
-            &dir,
-            &[
-                "run",
-                "--config",
-                "beam.toml",
-                "--record",
-                "none",
-                "--no-plots",
-            ],
-        );
-        assert_eq!(status, Some(0), "{stderr}");
+        let stderr = record_beam(&dir, "none");
         assert_eq!(
             stderr.contains("warning: nothing loads or displaces the hull"),
             warned,
