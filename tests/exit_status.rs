@@ -776,6 +776,30 @@ fn an_unreadable_archive_is_bad_input_to_replay_export_and_compare() {
         assert_eq!(status, Some(2), "{args:?}: {stderr}");
         assert!(stderr.contains("whipsim recover"), "{args:?}: {stderr}");
     }
+    // a case killed before its writer wrote anything, recovered: an archive of no run, said so
+    std::fs::create_dir_all(dir.join("empty_case")).expect("folder");
+    std::fs::write(dir.join("empty_case/run.mcap"), b"").expect("empty file");
+    let (status, stderr) = whipsim_in(&dir, &["recover", "empty_case"]);
+    assert_eq!(status, Some(0), "{stderr}");
+    for args in [
+        vec!["replay", "--rrd", "out.rrd", "empty_case"],
+        vec![
+            "export",
+            "--format",
+            "csv",
+            "--out",
+            "out.csv",
+            "empty_case",
+        ],
+        vec!["compare", "empty_case", "empty_case", "--rrd", "out.rrd"],
+    ] {
+        let (status, stderr) = whipsim_in(&dir, &args);
+        assert_eq!(status, Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains("empty_case/run.mcap: holds no run: its writer was stopped before it wrote anything"),
+            "{args:?}: {stderr}"
+        );
+    }
     // a study's run folder instead of one of its case folders: the cases it holds are named
     let run = "recordings/uniform_beam/run-0001";
     for args in [

@@ -322,6 +322,8 @@ pub fn export_in_batches(
     };
     let head = RecordingHead::from_file(&mcap).map_err(read_error)?;
     let messages = MessageFile::open_showing(&mcap, Some("export")).map_err(read_error)?;
+    // a file of no run, said so with its name, before the rows are set up
+    super::replay::RunMetadata::of_archive(&head, &mcap).map_err(read_error)?;
     let mut rows = RowReader::new(&head, messages).map_err(read_error)?;
     let rows_per_batch = rows_per_batch
         .unwrap_or_else(|| default_rows_per_batch(rows.columns().len()))

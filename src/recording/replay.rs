@@ -46,6 +46,21 @@ impl RunMetadata {
     /// The run metadata of the archive `path` (with head `head`): an archive without it is not
     /// a whipsim recording, which the error says with the file's name.
     pub fn of_archive(head: &RecordingHead, path: &Path) -> Result<Self, RecordingError> {
+        let only_run_end = !head.metadata.contains_key(schema::RUN_METADATA)
+            && !head.channels.is_empty()
+            && head
+                .channels
+                .iter()
+                .all(|c| c.topic == schema::RUN_END_TOPIC);
+        if only_run_end {
+            // what `whipsim recover` makes of a case killed before its writer wrote anything
+            return Err(RecordingError::Unreadable(format!(
+                "{}: holds no run: its writer was stopped before it wrote anything (the file \
+                 holds only the `{}` record that `whipsim recover` adds)",
+                path.display(),
+                schema::RUN_END_TOPIC
+            )));
+        }
         Self::from_records(&head.metadata)
             .map_err(|e| RecordingError::Unreadable(format!("{}: {e}", path.display())))
     }
