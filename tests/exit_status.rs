@@ -198,6 +198,29 @@ fn command_line_values_out_of_range_are_bad_input_and_name_the_option() {
         );
         assert!(!dir.join("recordings").exists(), "{args:?} wrote nothing");
     }
+    // a recording's option with `--record none` did nothing, silently: the trace asked for was
+    // not written, the viewer asked for never opened
+    for (option, value) in [
+        ("--trace-steps", Some("0..=5")),
+        ("--every", Some("5")),
+        ("--connect", Some("default")),
+        ("--spawn", None),
+        ("--layout", Some("newton")),
+    ] {
+        let args: Vec<&str> = ["run", "--record", "none", option]
+            .into_iter()
+            .chain(value)
+            .collect();
+        let (status, stderr) = whipsim_in(&dir, &args);
+        assert_eq!(status, Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(&format!(
+                "`{option}` = given: shapes a recording, and `--record none` records nothing"
+            )),
+            "{args:?}: {stderr}"
+        );
+        assert!(!dir.join("recordings").exists(), "{args:?} wrote nothing");
+    }
     // `--spawn` with no viewer on PATH: refused before any folder (a study made its run folder
     // and failed every case with Rerun's own message)
     let empty_path = dir.join("no-viewer-here");

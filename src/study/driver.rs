@@ -83,7 +83,27 @@ impl RunArgs {
     /// The recording settings, `None` for `--record none`.
     pub fn recording(&self, default: RecordChoice) -> anyhow::Result<Option<RecordingSettings>> {
         let level = match self.record.unwrap_or(default) {
-            RecordChoice::None => return Ok(None),
+            RecordChoice::None => {
+                // an option of the recording with nothing recorded did nothing, silently (a
+                // trace asked for was not written; a viewer asked for was never opened)
+                let given = [
+                    ("--trace-steps", self.trace_steps.is_some()),
+                    ("--every", self.every != 1),
+                    ("--connect", self.connect.is_some()),
+                    ("--spawn", self.spawn),
+                    ("--layout", self.layout.is_some()),
+                ];
+                if let Some((option, _)) = given.iter().find(|(_, given)| *given) {
+                    return Err(crate::error::InvalidField::new(
+                        *option,
+                        "given",
+                        "shapes a recording, and `--record none` records nothing: give \
+                         `--record steps` (or `full`, `summary`), or leave the option out",
+                    )
+                    .into());
+                }
+                return Ok(None);
+            }
             RecordChoice::Full => RecordingLevel::Full,
             RecordChoice::Steps => RecordingLevel::Steps,
             RecordChoice::Summary => RecordingLevel::Summary,
