@@ -120,10 +120,12 @@ enum Command {
         /// The case folder holding run.mcap (`recordings/<study>/<run-id>/<case>`), or the
         /// run.mcap itself.
         run_dir: PathBuf,
-        /// Output format.
+        /// Output format. Default: the one `--out`'s extension names (`.parquet`, `.csv`);
+        /// required without it.
         #[arg(long, value_enum)]
-        format: whipsim::recording::export::ExportFormat,
-        /// The file to write. Default: run.parquet or run.csv next to run.mcap.
+        format: Option<whipsim::recording::export::ExportFormat>,
+        /// The file to write. Default: run.parquet or run.csv next to run.mcap. An extension
+        /// that names the other format than `--format` is refused.
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -488,6 +490,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             format,
             out,
         }) => {
+            let format = export_format(format, out.as_deref())?;
             if let (Some(out), Ok(input)) = (&out, whipsim::recording::export::mcap_path(&run_dir))
             {
                 whipsim::recording::check_output_file("--out", out, &[&input])?;
@@ -537,6 +540,42 @@ fn dispatch(cli: Cli) -> Result<()> {
             );
             Ok(())
         }
+    }
+}
+
+/// The export format: `--format`, or the one `--out`'s extension names. A `--out` of one
+/// format's extension with `--format` the other (`--out table.csv --format parquet` wrote a
+/// Parquet file named `.csv`) is refused, and so is a call that names neither.
+fn export_format(
+    format: Option<whipsim::recording::export::ExportFormat>,
+    out: Option<&std::path::Path>,
+) -> Result<whipsim::recording::export::ExportFormat> {
+    use whipsim::recording::export::ExportFormat;
+    let by_extension = out
+        .and_then(|p| p.extension())
+        .and_then(|e| e.to_str())
+        .and_then(|e| match e.to_ascii_lowercase().as_str() {
+            "csv" => Some(ExportFormat::Csv),
+            "parquet" | "pq" => Some(ExportFormat::Parquet),
+            _ => None,
+        });
+    match (format, by_extension) {
+        (Some(f), Some(e)) if f != e => Err(bad_option(
+            "--out",
+            &out.map(|p| p.display().to_string()).unwrap_or_default(),
+            format!(
+                "its extension names {} but --format is {}: give one or the other, or both alike",
+                e.extension(),
+                f.extension()
+            ),
+        )),
+        (Some(f), _) => Ok(f),
+        (None, Some(e)) => Ok(e),
+        (None, None) => Err(bad_option(
+            "--format",
+            "missing",
+            "give --format parquet or --format csv (or an --out ending in .parquet or .csv)",
+        )),
     }
 }
 

@@ -425,6 +425,28 @@ fn replay_export_and_compare_refuse_to_write_over_an_archive() {
             "{args:?} left the archive as it was"
         );
     }
+    // the format from --out's extension, and a mismatch refused (`--out table.csv --format
+    // parquet` wrote a Parquet file named .csv)
+    let (status, stderr) = whipsim_in(
+        &dir,
+        &["export", case, "--format", "parquet", "--out", "table.csv"],
+    );
+    assert_eq!(status, Some(2), "{stderr}");
+    assert!(
+        stderr.contains("`--out` = table.csv: its extension names csv but --format is parquet"),
+        "{stderr}"
+    );
+    assert!(!dir.join("table.csv").exists());
+    let (status, stderr) = whipsim_in(&dir, &["export", case, "--out", "table.csv"]);
+    assert_eq!(status, Some(0), "{stderr}");
+    let table = std::fs::read_to_string(dir.join("table.csv")).expect("a CSV table");
+    assert!(table.starts_with("step,time [s],"), "{}", &table[..50]);
+    let (status, stderr) = whipsim_in(&dir, &["export", case]);
+    assert_eq!(status, Some(2), "{stderr}");
+    assert!(
+        stderr.contains("give --format parquet or --format csv"),
+        "{stderr}"
+    );
     // a new output file is written as before
     let (status, stderr) = whipsim_in(&dir, &["replay", "--rrd", "replayed.rrd", &mcap]);
     assert_eq!(status, Some(0), "{stderr}");
