@@ -477,6 +477,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             // a case folder stands for its run.mcap, as for export and compare
             let mcap = whipsim::recording::export::mcap_path(&mcap)?;
             whipsim::recording::check_output_file("--rrd", &rrd, &[&mcap])?;
+            refuse_extension("--rrd", &rrd, &["mcap"], "a Rerun recording (.rrd)")?;
             // written beside the target and moved into place once whole
             let output = whipsim::recording::OutputFile::new("--rrd", &rrd)?;
             let stats = whipsim::recording::replay::replay(&mcap, output.path())?;
@@ -495,6 +496,9 @@ fn dispatch(cli: Cli) -> Result<()> {
             {
                 whipsim::recording::check_output_file("--out", out, &[&input])?;
             }
+            if let Some(out) = &out {
+                refuse_extension("--out", out, &["mcap", "rrd"], "a table (.parquet or .csv)")?;
+            }
             let stats = whipsim::recording::export::export(&run_dir, format, out.as_deref())?;
             // on stderr: the table itself may be going to stdout (`--out /dev/stdout`)
             eprintln!(
@@ -510,6 +514,7 @@ fn dispatch(cli: Cli) -> Result<()> {
             let a = whipsim::recording::export::mcap_path(&a)?;
             let b = whipsim::recording::export::mcap_path(&b)?;
             whipsim::recording::check_output_file("--rrd", &rrd, &[&a, &b])?;
+            refuse_extension("--rrd", &rrd, &["mcap"], "a Rerun recording (.rrd)")?;
             let output = whipsim::recording::OutputFile::new("--rrd", &rrd)?;
             let comparison = whipsim::recording::compare::compare(&a, &b, Some(output.path()))?;
             output.commit()?;
@@ -540,6 +545,29 @@ fn dispatch(cli: Cli) -> Result<()> {
             );
             Ok(())
         }
+    }
+}
+
+/// Refuses an output file named with an extension of `wrong` (case-insensitive): the command
+/// writes `what` (`replay --rrd run.mcap` wrote a Rerun recording named `.mcap`, which every
+/// MCAP reader then refused).
+fn refuse_extension(
+    option: &str,
+    path: &std::path::Path,
+    wrong: &[&str],
+    what: &str,
+) -> Result<()> {
+    let extension = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match extension {
+        Some(e) if wrong.contains(&e.as_str()) => Err(bad_option(
+            option,
+            &path.display().to_string(),
+            format!("names a .{e} file, but this command writes {what}: give a name to match"),
+        )),
+        _ => Ok(()),
     }
 }
 

@@ -447,6 +447,27 @@ fn replay_export_and_compare_refuse_to_write_over_an_archive() {
         stderr.contains("give --format parquet or --format csv"),
         "{stderr}"
     );
+    // an output named for another kind of file (`replay --rrd new.mcap` wrote a Rerun
+    // recording named .mcap)
+    for (args, says) in [
+        (
+            vec!["replay", case, "--rrd", "new.mcap"],
+            "`--rrd` = new.mcap: names a .mcap file, but this command writes a Rerun recording",
+        ),
+        (
+            vec!["compare", case, case, "--rrd", "new.MCAP"],
+            "names a .mcap file",
+        ),
+        (
+            vec!["export", case, "--format", "csv", "--out", "table.rrd"],
+            "`--out` = table.rrd: names a .rrd file, but this command writes a table",
+        ),
+    ] {
+        let (status, stderr) = whipsim_in(&dir, &args);
+        assert_eq!(status, Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(says), "{args:?}: {stderr}");
+    }
+    assert!(!dir.join("new.mcap").exists() && !dir.join("table.rrd").exists());
     // a new output file is written as before
     let (status, stderr) = whipsim_in(&dir, &["replay", "--rrd", "replayed.rrd", &mcap]);
     assert_eq!(status, Some(0), "{stderr}");
