@@ -380,11 +380,18 @@ pub fn read_bounded(path: &std::path::Path, limit: u64) -> Result<String, String
         ));
     }
     String::from_utf8(bytes).map_err(|e| {
+        let bytes = e.as_bytes();
+        // a file saved as "Unicode" by a Windows editor starts with a UTF-16 byte-order mark
+        if bytes.starts_with(&[0xff, 0xfe]) || bytes.starts_with(&[0xfe, 0xff]) {
+            return "not UTF-8 text: a UTF-16 file (it starts with a UTF-16 byte-order mark): \
+                    save it as UTF-8"
+                .to_string();
+        }
         let at = e.utf8_error().valid_up_to();
-        let line = 1 + e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count();
+        let line = 1 + bytes[..at].iter().filter(|&&b| b == b'\n').count();
         format!(
             "not UTF-8 text: invalid byte 0x{:02x} at byte offset {at} (line {line})",
-            e.as_bytes()[at]
+            bytes[at]
         )
     })
 }

@@ -452,11 +452,27 @@ fn oversized_endless_and_missing_files_are_refused_naming_the_file() {
     let small = dir.join("small.toml");
     std::fs::write(&small, BASE).unwrap();
     assert_eq!(read_text(&small).expect("a small file reads"), BASE);
+    // text not in UTF-8: a UTF-16 file ("Unicode" in a Windows editor) is named as one; other
+    // bytes by their offset and line
+    let utf16 = dir.join("utf16.toml");
+    let mut bytes = vec![0xff, 0xfe];
+    bytes.extend(BASE.encode_utf16().flat_map(u16::to_le_bytes));
+    std::fs::write(&utf16, bytes).unwrap();
+    let latin1 = dir.join("latin1.toml");
+    std::fs::write(&latin1, b"name = \"caf\xe9\"\n").unwrap();
     for (path, reason) in [
         (big.as_path(), "larger than 16 MiB"),
         (std::path::Path::new("/dev/zero"), "larger than 16 MiB"),
         (dir.as_path(), "os error 21"),
         (dir.join("missing.toml").as_path(), "os error 2"),
+        (
+            utf16.as_path(),
+            "not UTF-8 text: a UTF-16 file (it starts with a UTF-16 byte-order mark): save it as UTF-8",
+        ),
+        (
+            latin1.as_path(),
+            "not UTF-8 text: invalid byte 0xe9 at byte offset 11 (line 1)",
+        ),
     ] {
         let e = read_text(path).expect_err("refused").to_string();
         assert!(
