@@ -169,6 +169,17 @@ fn bad_files_are_refused_with_line_and_reason() {
             1,
             "`abc` is not a number",
         ),
+        // a spreadsheet export with `;` between the columns (decimal commas)
+        (
+            "# gauge: v, x_m=35, quantity=vertical_velocity_m_per_s\ntime_s;v\n0;1,5\n".into(),
+            2,
+            "the columns are separated by `;`: the format is comma-separated, with a decimal point",
+        ),
+        (
+            "# gauge: v, x_m=35, quantity=vertical_velocity_m_per_s\ntime_s\tv\n0\t1.5\n".into(),
+            2,
+            "the columns are separated by tabs",
+        ),
         (
             "# gauge: v, x_m=3, quantity=vertical_velocity_m_per_s, gain=2\n".into(),
             1,

@@ -403,8 +403,20 @@ fn parse_column_row(
     }
     let fields: Vec<&str> = line.split(',').map(str::trim).collect();
     if fields[0] != TIME_COLUMN {
+        // a spreadsheet's export in a locale with decimal commas separates by `;` (or tabs)
+        let separator = [';', '\t']
+            .into_iter()
+            .find(|&c| fields.len() == 1 && line.contains(c));
+        let hint = match separator {
+            Some(c) => format!(
+                " (the columns are separated by {}: the format is comma-separated, with a \
+                 decimal point)",
+                if c == ';' { "`;`" } else { "tabs" }
+            ),
+            None => String::new(),
+        };
         return Err(format!(
-            "the column row must start with `{TIME_COLUMN}`, found `{}`",
+            "the column row must start with `{TIME_COLUMN}`, found `{}`{hint}",
             fields[0]
         ));
     }
