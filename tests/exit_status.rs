@@ -683,6 +683,49 @@ fn a_measured_comparison_with_a_missing_gauge_file_is_refused_not_run_on_the_syn
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A measured comparison given `--case`, or naming a study or case that does not exist, is bad
+/// input, named by its field (each ended with exit status 1, as a failed run).
+#[test]
+fn a_measured_comparison_with_a_wrong_case_or_study_is_bad_input() {
+    let dir = work_dir("comparison-refusals");
+    let shipped = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/studies/measured_comparison.toml"
+    ))
+    .expect("measured_comparison.toml");
+    for (name, text, extra, says) in [
+        (
+            "case.toml",
+            shipped.replace("case = \"all\"", "case = \"nope\""),
+            None,
+            "`case` = nope: study `bubble_pulse` has no such case (it has: no_damping",
+        ),
+        (
+            "study.toml",
+            shipped.replace("study = \"bubble_pulse\"", "study = \"nope\""),
+            None,
+            "`study` = nope: no study `nope`",
+        ),
+        (
+            "given.toml",
+            shipped.clone(),
+            Some("all"),
+            "`--case` = all: the comparison runs the case its file names (`case = \"all\"`",
+        ),
+    ] {
+        std::fs::write(dir.join(name), text).expect("write");
+        let mut args = vec!["run", "--config", name, "--record", "none"];
+        if let Some(case) = extra {
+            args.extend(["--case", case]);
+        }
+        let (status, stderr) = whipsim_in(&dir, &args);
+        assert_eq!(status, Some(2), "{name}: {stderr}");
+        assert!(stderr.contains(says), "{name}: {stderr}");
+        assert!(!dir.join("recordings").exists(), "{name}: a run was made");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// A measured gauge record that breaks its format, or names a gauge off the hull, is bad input:
 /// exit status 2 and nothing run or written. A malformed file ended with status 1, as if a
 /// run had failed; a gauge at x = 500 m on the 70 m hull was compared, silently, with the bow

@@ -9,6 +9,7 @@ use super::config::StudyFile;
 use super::driver::{Embedded, RecordChoice};
 use super::probe::StationHistory;
 use super::runner::{run_case, write_json, RunOptions};
+use crate::error::{ConfigError, InvalidField};
 use crate::measured::{compare_periods, MeasuredRecord, Quantity};
 use crate::plot::LinePlot;
 use crate::recording::{write_series_rrd, RunDirectory, Series};
@@ -59,8 +60,27 @@ pub fn comparison_run(
     path: Option<&Path>,
     embedded: &Embedded,
 ) -> anyhow::Result<()> {
-    let spec: ComparisonFile =
-        toml::from_str(text).map_err(|e| anyhow::anyhow!("comparison file: {e}"))?;
+    let source_name = path.map_or("the comparison file".to_string(), |p| {
+        p.display().to_string()
+    });
+    let spec: ComparisonFile = toml::from_str(text).map_err(|e| ConfigError::Parse {
+        source_name: source_name.clone(),
+        message: e.to_string(),
+    })?;
+    // bad input, all three (they ended with exit status 1, as a failed run): a `--case`, a study
+    // that is not there, a case the study does not have
+    if !args.run.cases.is_empty() {
+        return Err(InvalidField::new(
+            "--case",
+            args.run.cases.join(", "),
+            format!(
+                "the comparison runs the case its file names (`case = \"{}\"` in {source_name}): \
+                 change it there to compare another",
+                spec.case
+            ),
+        )
+        .into());
+    }
     let record = match &args.measured {
         Some(path) => MeasuredRecord::read(path)?,
         // the shipped record is compiled in (a binary run outside the repository has no
@@ -79,13 +99,24 @@ pub fn comparison_run(
     };
     let (study_text, study_source) = embedded
         .study(&spec.study, path)
-        .map_err(|e| anyhow::anyhow!("comparison: {e}"))?;
+        .map_err(|e| InvalidField::new("study", &spec.study, e.to_string()))?;
     let mut file = StudyFile::from_toml(&study_text, &study_source)?;
-    let case = file
-        .cases()?
+    let cases = file.cases()?;
+    let names: Vec<String> = cases.iter().map(|c| c.name.clone()).collect();
+    let case = cases
         .into_iter()
         .find(|c| c.name == spec.case)
-        .ok_or_else(|| anyhow::anyhow!("study `{}` has no case `{}`", spec.study, spec.case))?;
+        .ok_or_else(|| {
+            InvalidField::new(
+                "case",
+                &spec.case,
+                format!(
+                    "study `{}` has no such case (it has: {})",
+                    spec.study,
+                    names.join(", ")
+                ),
+            )
+        })?;
     // a gauge off the hull would be compared with the nearest end node's response, silently
     let hull = case.config.hull.build()?;
     let stern_x_m = hull.node_x()[0];
@@ -114,12 +145,6 @@ pub fn comparison_run(
     }
     let stations: Vec<f64> = record.gauges.iter().map(|g| g.x_m).collect();
     file.study.velocity_stations_m = Some(stations);
-    if !args.run.cases.is_empty() {
-        anyhow::bail!(
-            "--case: the comparison runs the case its file names (`case = \"{}\"`)",
-            spec.case
-        );
-    }
     let options = RunOptions {
         recording: args.run.recording(RecordChoice::Steps)?,
         root: args.run.out.clone(),
