@@ -74,15 +74,18 @@ fn every_shipped_toml_is_recognised_and_resolves() {
                     let (study, _) = EMBEDDED.study(s.as_str().unwrap(), None).unwrap();
                     assert_eq!(FileKind::of(&study), FileKind::Study);
                 }
-                assert!(resolved_configs(text, name)
-                    .unwrap_err()
-                    .to_string()
-                    .contains("list of studies"));
+                let e = resolved_configs(text, name).unwrap_err();
+                assert!(e.to_string().contains("list of studies"), "{e}");
+                assert_eq!(whipsim::exit::status_of(&e), whipsim::exit::BAD_INPUT);
             }
             FileKind::Comparison => {
                 let t: toml::Table = text.parse().unwrap();
                 let (study, _) = EMBEDDED.study(t["study"].as_str().unwrap(), None).unwrap();
                 assert_eq!(FileKind::of(&study), FileKind::Study);
+                // named for what it is (it was called "a list of studies", with exit status 1)
+                let e = resolved_configs(text, name).unwrap_err();
+                assert!(e.to_string().contains("is a measured comparison"), "{e}");
+                assert_eq!(whipsim::exit::status_of(&e), whipsim::exit::BAD_INPUT);
             }
             FileKind::Sweep => unreachable!("{name}: the sweeps are in studies/sweeps/"),
         }

@@ -303,8 +303,19 @@ pub fn resolved_configs(text: &str, source_name: &str) -> anyhow::Result<String>
             Ok(config.to_toml())
         }
         FileKind::Sweep => Err(sweep_file_refused(source_name)),
-        FileKind::Budget | FileKind::Comparison => anyhow::bail!(
-            "{source_name} is not a run config but a list of studies: `whipsim config --config studies/<study>.toml` prints a study's cases"
-        ),
+        FileKind::Budget => Err(crate::error::InvalidField::new(
+            "--config",
+            source_name,
+            "is the damping budget, a list of studies, not a run config: `whipsim config \
+             --config studies/<study>.toml` prints a study's cases",
+        )
+        .into()),
+        FileKind::Comparison => Err(crate::error::InvalidField::new(
+            "--config",
+            source_name,
+            "is a measured comparison, not a run config: `whipsim config --config` the study it \
+             names prints that study's cases",
+        )
+        .into()),
     }
 }
