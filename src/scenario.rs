@@ -243,7 +243,35 @@ impl Scenario {
                 whipping_frequency_hz: whipping,
                 modes: &samples,
             };
-            for device in internal.build(&context).map_err(|e| e.within("internal"))? {
+            let devices = internal.build(&context).map_err(|e| e.within("internal"))?;
+            // a device stiffer than the hull's highest mode raises the model's ω_max: the
+            // Newmark check above saw the hull only (a 10 kHz mount under a conditionally
+            // stable scheme blew up at its first steps instead of being refused)
+            if let Some(stiffest) = devices.iter().max_by(|a, b| {
+                a.highest_angular_frequency_rad_s()
+                    .total_cmp(&b.highest_angular_frequency_rad_s())
+            }) {
+                let omega = stiffest.highest_angular_frequency_rad_s();
+                if omega > omega_max {
+                    let within = |mut f: InvalidField| {
+                        f.reason = format!(
+                            "{} (ω_max of device `{}` on a fixed base)",
+                            f.reason,
+                            crate::force::ForceModel::name(stiffest)
+                        );
+                        f
+                    };
+                    if let Some(note) = check_newmark(solver.gamma, solver.beta, solver.dt_s, omega)
+                        .map_err(within)?
+                    {
+                        warnings.push(format!(
+                            "{note} (ω_max of device `{}` on a fixed base)",
+                            crate::force::ForceModel::name(stiffest)
+                        ));
+                    }
+                }
+            }
+            for device in devices {
                 builder.push(Box::new(device));
             }
         }

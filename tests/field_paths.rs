@@ -224,6 +224,35 @@ fn every_module_names_the_full_path() {
     }
 }
 
+/// A device stiffer than the hull under a conditionally stable Newmark scheme: the stability
+/// check saw the hull's modes only, so a 10 kHz mount with Fox–Goodwin (β = 1/12, Δt·ω = 63 against
+/// Ω_crit = 2.45) ran; it is refused at `solver.dt_s`, naming the device.
+#[test]
+fn a_device_stiffer_than_the_step_allows_is_refused_naming_it() {
+    let text = WET
+        .replace(
+            "duration_s = 0.01",
+            "duration_s = 0.01\nbeta = 0.0833333333",
+        )
+        .replace("frequency_hz = 8.0", "frequency_hz = 1.0e4");
+    let (message, path) = refusal(&text);
+    assert_eq!(path.as_deref(), Some("solver.dt_s"), "{message}");
+    assert!(
+        message.contains("unstable")
+            && message.contains("(ω_max of device `engine` on a fixed base)"),
+        "{message}"
+    );
+    // a soft mount under the same scheme is the hull's case: it builds
+    let soft = WET.replace(
+        "duration_s = 0.01",
+        "duration_s = 0.01\nbeta = 0.0833333333",
+    );
+    let config = RunConfig::from_toml(&soft, "soft.toml").expect("parses");
+    if let Err(e) = Scenario::build(config) {
+        panic!("a soft mount under the same scheme is refused: {e}");
+    }
+}
+
 const STUDY: &str = r#"
 [study]
 name = "paths"

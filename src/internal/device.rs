@@ -80,6 +80,17 @@ const DAMPER: usize = 2;
 const CARRIED: usize = 3;
 
 impl InternalDevice {
+    /// The highest fixed-support natural frequency of its oscillators, rad/s (0 for a device of
+    /// carried masses only). On the hull the coupled frequency is higher still (a mass on a
+    /// spring on a free mass: ω² = k (1/m + 1/M)), so this is a lower bound of what the device
+    /// adds to the model's highest frequency.
+    pub fn highest_angular_frequency_rad_s(&self) -> f64 {
+        self.oscillators
+            .iter()
+            .map(Oscillator::angular_frequency_rad_s)
+            .fold(0.0, f64::max)
+    }
+
     /// A device named `name` (unique in the system; it prefixes its DOF names) from its
     /// oscillators and carried masses, with `notes` for the user.
     ///
