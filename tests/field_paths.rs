@@ -205,6 +205,18 @@ fn every_module_names_the_full_path() {
             "damping[1]",
             "`modal_damping`",
         ),
+        // a tank, the last kind of device, named after the hull: the path is the tank's, found
+        // by the order the models are pushed in
+        (
+            "frequency_hz = 8.0",
+            concat!(
+                "frequency_hz = 8.0\n[[internal.tanks]]\nname = \"hull\"\nnode = 3\n",
+                "bottom_centre_arm_m = [0.0, 0.0, -2.5]\nlength_m = 4.0\nbreadth_m = 3.0\n",
+                "height_m = 3.0\nliquid_depth_m = 1.5"
+            ),
+            "internal.tanks[0].name",
+            "`hull`",
+        ),
         // a charge 1 m below the axis of a 7 m hull is inside it
         (
             "depth_m = 75.0",
