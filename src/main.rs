@@ -336,7 +336,16 @@ fn recover(path: &std::path::Path, json: bool) -> Result<()> {
                 );
             }
             RecoveryAction::Unrecoverable { reason } => {
-                println!("failed    {}: {reason}", f.path.display())
+                // the repaired copy is written beside the damaged file: a folder this user
+                // cannot write to (a colleague's run, a read-only archive) needs a copy first
+                let hint = if reason.contains("Permission denied") || reason.contains("os error 30")
+                {
+                    " (the repaired file is written beside the damaged one: copy the run's \
+                     folder somewhere writable and recover the copy)"
+                } else {
+                    ""
+                };
+                println!("failed    {}: {reason}{hint}", f.path.display())
             }
             RecoveryAction::InUse => println!(
                 "in use    {}: another process holds it: the run, still writing it, or a \

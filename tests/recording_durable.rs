@@ -477,11 +477,21 @@ fn after_kill_9_recover_makes_both_files_whole_up_to_the_last_chunk() {
     assert_eq!(summary["end"]["status"], "recovered");
     assert_eq!(summary["end"]["steps"], u64::from(last_complete));
 
-    // a second recovery finds both files complete and leaves them alone
+    // a second recovery finds both files complete and leaves them alone: it only reads them
+    // (it used to re-encode the whole .rrd into a temporary copy beside it and throw the copy
+    // away, which failed in a folder the user cannot write to); the folder's entries untouched
+    let folder_written = || std::fs::metadata(&case).unwrap().modified().unwrap();
+    let before = folder_written();
+    std::thread::sleep(std::time::Duration::from_millis(50));
     let again = recover(&case);
     let stdout = String::from_utf8_lossy(&again.stdout);
     assert!(again.status.success());
     assert_eq!(stdout.matches("complete").count(), 2, "{stdout}");
+    assert_eq!(
+        folder_written(),
+        before,
+        "a file was created or removed in the case folder: {stdout}"
+    );
     if let Ok(keep) = std::env::var("WHIPSIM_TEST_KEEP") {
         let keep = PathBuf::from(keep);
         std::fs::create_dir_all(&keep).unwrap();

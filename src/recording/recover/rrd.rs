@@ -5,9 +5,39 @@ use super::*;
 use rerun::external::re_log_encoding::{CrateVersion, DecoderApp, Encoder, EncodingOptions};
 use std::io::{BufReader, BufWriter};
 
-/// Recovers one `.rrd` file (see the [module documentation](super)).
+/// Whether the `.rrd` file `path` is complete (every message readable, and the footer there),
+/// read without writing anything, and how many messages it holds.
+fn read_whole(path: &Path) -> Result<(u64, bool), RecordingError> {
+    let source = File::open(path).map_err(|e| io_error(path, e))?;
+    let mut decoder = DecoderApp::decode_lazy(BufReader::with_capacity(1 << 20, source));
+    let mut messages = 0u64;
+    for message in decoder.by_ref() {
+        if message.is_err() {
+            return Ok((messages, false));
+        }
+        messages += 1;
+    }
+    Ok((
+        messages,
+        decoder.rrd_manifests().is_ok_and(|m| !m.is_empty()),
+    ))
+}
+
+/// Recovers one `.rrd` file (see the [module documentation](super)). A complete file is only
+/// read: it used to be re-encoded into a temporary copy and the copy thrown away, which wrote
+/// the whole file again and failed in a folder the user cannot write to.
 pub fn recover_rrd(path: &Path) -> Result<RecoveredFile, RecordingError> {
     let bytes_before = file_size(path);
+    let (messages, complete) = read_whole(path)?;
+    if complete {
+        return Ok(RecoveredFile::without_steps(
+            path,
+            RecoveryAction::AlreadyComplete,
+            messages,
+            bytes_before,
+            bytes_before,
+        ));
+    }
     let source = File::open(path).map_err(|e| io_error(path, e))?;
     let temporary = temporary_beside(path);
     let result = (|| {
