@@ -165,7 +165,8 @@ enum Command {
     },
 }
 
-/// Reads a run config, or the first case of a study file (a file with a `[study]` table).
+/// Reads a run config, or the first case of a study file; any other kind of whipsim file is
+/// refused, named for what it is.
 fn load(config: &Option<PathBuf>) -> Result<RunConfig> {
     let (text, name) = match config {
         Some(path) => (
@@ -175,33 +176,22 @@ fn load(config: &Option<PathBuf>) -> Result<RunConfig> {
         None => (DEFAULT_STUDY.to_string(), "<embedded default>".to_string()),
     };
     use whipsim::study::FileKind;
-    match FileKind::of(&text) {
-        FileKind::Study | FileKind::RunConfig => {}
-        other => {
-            let what = match other {
-                FileKind::Sweep => "a sweep file: give its base (`[base] study` or `config`)",
-                FileKind::Budget => "the damping budget, a list of studies: give one of them",
-                _ => "a measured comparison: give the study it names",
-            };
-            return Err(bad_option("--config", &name, format!("is {what}")));
+    let what = match FileKind::of(&text) {
+        FileKind::RunConfig => return Ok(RunConfig::from_toml(&text, &name)?),
+        FileKind::Study => {
+            let study = StudyFile::from_toml(&text, &name)?;
+            let case = study
+                .cases()?
+                .into_iter()
+                .next()
+                .ok_or_else(|| anyhow::anyhow!("{name}: the study has no case"))?;
+            return Ok(case.config);
         }
-    }
-    if is_study(&text) {
-        let study = StudyFile::from_toml(&text, &name)?;
-        let case = study
-            .cases()?
-            .into_iter()
-            .next()
-            .ok_or_else(|| anyhow::anyhow!("{name}: the study has no case"))?;
-        return Ok(case.config);
-    }
-    Ok(RunConfig::from_toml(&text, &name)?)
-}
-
-fn is_study(text: &str) -> bool {
-    text.parse::<toml::Table>()
-        .map(|t| t.contains_key("study"))
-        .unwrap_or(false)
+        FileKind::Sweep => "a sweep file: give its base (`[base] study` or `config`)",
+        FileKind::Budget => "the damping budget, a list of studies: give one of them",
+        FileKind::Comparison => "a measured comparison: give the study it names",
+    };
+    Err(bad_option("--config", &name, format!("is {what}")))
 }
 
 fn modes_json(modal: &ModalAnalysis, count: Option<usize>) -> serde_json::Value {
@@ -336,16 +326,7 @@ fn recover(path: &std::path::Path, json: bool) -> Result<()> {
                 );
             }
             RecoveryAction::Unrecoverable { reason } => {
-                // the repaired copy is written beside the damaged file: a folder this user
-                // cannot write to (a colleague's run, a read-only archive) needs a copy first
-                let hint = if reason.contains("Permission denied") || reason.contains("os error 30")
-                {
-                    " (the repaired file is written beside the damaged one: copy the run's \
-                     folder somewhere writable and recover the copy)"
-                } else {
-                    ""
-                };
-                println!("failed    {}: {reason}{hint}", f.path.display())
+                println!("failed    {}: {reason}", f.path.display())
             }
             RecoveryAction::InUse => println!(
                 "in use    {}: another process holds it: the run, still writing it, or a \

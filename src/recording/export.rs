@@ -46,10 +46,12 @@ impl ExportFormat {
 #[derive(Debug, thiserror::Error)]
 pub enum ExportError {
     /// The run folder has no `run.mcap`.
-    #[error("{}: no {MCAP_FILE} here (give a case folder or its run.mcap){}", path.display(), cases_hint(path))]
+    #[error("{}: no {MCAP_FILE} here (give a case folder or its run.mcap){cases}", path.display())]
     NoRecording {
         /// The path given.
         path: PathBuf,
+        /// For a folder of case folders: which cases it holds, to give one of (else empty).
+        cases: String,
     },
     /// The MCAP file could not be read or decoded.
     #[error("{}", named(path, source))]
@@ -127,6 +129,7 @@ pub fn mcap_path(run: &Path) -> Result<PathBuf, ExportError> {
     } else {
         Err(ExportError::NoRecording {
             path: run.to_path_buf(),
+            cases: cases_hint(run),
         })
     }
 }

@@ -105,6 +105,17 @@ impl RecoveredFile {
             unfinished_step_messages: 0,
         }
     }
+
+    /// A complete file of `messages` messages and `bytes` bytes, left as it is.
+    fn already_complete(path: &Path, messages: u64, bytes: u64) -> Self {
+        Self::without_steps(
+            path,
+            RecoveryAction::AlreadyComplete,
+            messages,
+            bytes,
+            bytes,
+        )
+    }
 }
 
 /// Longest record (or decompressed chunk) the salvage reads, bytes, unless the file is longer.
@@ -127,14 +138,29 @@ fn write_error(temporary: &Path, e: &mcap::McapError) -> RecordingError {
     mcap_error(temporary, super::mcap_sink::error_chain(e))
 }
 
-/// `reason`, and what to do when it is a full disk: the repaired copy is written beside the
-/// file before it replaces it, so recovery needs room for it on the same disk.
-fn with_space_hint(reason: String) -> String {
-    if reason.contains("os error 28") {
+/// Why `e` stopped the recovery of a file, with what to do where the repaired copy, written
+/// beside the file, could not be: a full disk (free about the file's size), or a folder this
+/// user cannot write to (a colleague's run, a read-only archive: copy the run folder first).
+fn unrecoverable_reason(e: &RecordingError) -> String {
+    let reason = e.to_string();
+    let kind = match e {
+        RecordingError::Io { source, .. } => Some(source.kind()),
+        _ => None,
+    };
+    if reason.contains("os error 28") || kind == Some(std::io::ErrorKind::StorageFull) {
         format!(
             "{reason} — the disk is full: recovery writes the repaired copy beside the file \
              before replacing it, so free about the file's size on that disk and run recover \
              again (the file was left as it was)"
+        )
+    } else if matches!(
+        kind,
+        Some(std::io::ErrorKind::PermissionDenied | std::io::ErrorKind::ReadOnlyFilesystem)
+    ) {
+        format!(
+            "{reason} — recovery writes the repaired copy beside the file, and this folder \
+             cannot be written to: copy the run's folder somewhere writable and recover the \
+             copy (the file was left as it was)"
         )
     } else {
         reason
@@ -168,7 +194,7 @@ pub fn recover(path: &Path) -> Result<Vec<RecoveredFile>, RecordingError> {
         .map(|file| {
             recover_file(file).unwrap_or_else(|e| {
                 let action = RecoveryAction::Unrecoverable {
-                    reason: with_space_hint(e.to_string()),
+                    reason: unrecoverable_reason(&e),
                 };
                 let bytes = file_size(file);
                 RecoveredFile::without_steps(file, action, 0, bytes, bytes)
@@ -325,11 +351,9 @@ pub fn recover_mcap(path: &Path) -> Result<RecoveredFile, RecordingError> {
         None
     };
     if let Some(messages) = complete {
-        return Ok(RecoveredFile::without_steps(
+        return Ok(RecoveredFile::already_complete(
             path,
-            RecoveryAction::AlreadyComplete,
             messages,
-            bytes_before,
             bytes_before,
         ));
     }
@@ -668,4 +692,32 @@ fn write_missing_summaries(done: &[RecoveredFile]) -> Result<(), RecordingError>
         super::run_dir::write_json_atomically(&summary, &value)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod reason_tests {
+    use super::{unrecoverable_reason, RecordingError};
+    use std::io::{Error, ErrorKind};
+
+    fn io(kind: ErrorKind) -> RecordingError {
+        RecordingError::Io {
+            path: "run/.run.mcap.recovering-1".into(),
+            source: Error::from(kind),
+        }
+    }
+
+    #[test]
+    fn a_write_beside_the_file_that_fails_says_what_to_do() {
+        assert!(unrecoverable_reason(&io(ErrorKind::StorageFull)).contains("the disk is full"));
+        for kind in [ErrorKind::PermissionDenied, ErrorKind::ReadOnlyFilesystem] {
+            assert!(
+                unrecoverable_reason(&io(kind))
+                    .contains("copy the run's folder somewhere writable and recover the copy"),
+                "{kind:?}"
+            );
+        }
+        // anything else is told as it is
+        let other = io(ErrorKind::InvalidData);
+        assert_eq!(unrecoverable_reason(&other), other.to_string());
+    }
 }

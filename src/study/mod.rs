@@ -14,6 +14,7 @@ pub mod figures;
 pub mod probe;
 pub mod refusal;
 pub mod runner;
+mod whipping;
 
 pub use cli::{run_args, study_main, StudyArgs};
 pub use config::{Case, CaseSpec, StudyFile, StudyHeader};

@@ -30,14 +30,14 @@ pub fn recover_rrd(path: &Path) -> Result<RecoveredFile, RecordingError> {
     let bytes_before = file_size(path);
     let (messages, complete) = read_whole(path)?;
     if complete {
-        return Ok(RecoveredFile::without_steps(
+        return Ok(RecoveredFile::already_complete(
             path,
-            RecoveryAction::AlreadyComplete,
             messages,
-            bytes_before,
             bytes_before,
         ));
     }
+    // cut short: every readable message re-encoded into a new file that ends with a footer (the
+    // file cannot change meanwhile: its writer's lock is taken before this)
     let source = File::open(path).map_err(|e| io_error(path, e))?;
     let temporary = temporary_beside(path);
     let result = (|| {
@@ -51,7 +51,6 @@ pub fn recover_rrd(path: &Path) -> Result<RecoveredFile, RecordingError> {
         let mut decoder = DecoderApp::decode_lazy(BufReader::with_capacity(1 << 20, source));
         let mut messages = 0u64;
         let mut stopped = "the end of the file".to_string();
-        let mut clean = true;
         for message in decoder.by_ref() {
             match message {
                 Ok(message) => {
@@ -62,12 +61,10 @@ pub fn recover_rrd(path: &Path) -> Result<RecoveredFile, RecordingError> {
                 }
                 Err(e) => {
                     stopped = format!("an unreadable message: {e}");
-                    clean = false;
                     break;
                 }
             }
         }
-        let has_footer = decoder.rrd_manifests().is_ok_and(|m| !m.is_empty());
         encoder
             .finish()
             .map_err(|e| RecordingError::Rerun(format!("{}: {e}", temporary.display())))?;
@@ -78,25 +75,15 @@ pub fn recover_rrd(path: &Path) -> Result<RecoveredFile, RecordingError> {
             .into_inner()
             .map_err(|e| io_error(&temporary, e.into_error()))?;
         file.sync_all().map_err(|e| io_error(&temporary, e))?;
-        Ok::<_, RecordingError>((messages, stopped, clean && has_footer))
+        Ok::<_, RecordingError>((messages, stopped))
     })();
-    let (messages, stopped, complete) = match result {
+    let (messages, stopped) = match result {
         Ok(r) => r,
         Err(e) => {
             let _ = std::fs::remove_file(&temporary);
             return Err(e);
         }
     };
-    if complete {
-        let _ = std::fs::remove_file(&temporary);
-        return Ok(RecoveredFile::without_steps(
-            path,
-            RecoveryAction::AlreadyComplete,
-            messages,
-            bytes_before,
-            bytes_before,
-        ));
-    }
     if messages == 0 {
         let _ = std::fs::remove_file(&temporary);
         return Err(RecordingError::Rerun(format!(
